@@ -1,0 +1,47 @@
+# gearc - thin front end to CMake/CTest. Quick start: `make run`, `make test`.
+BUILD      ?= build
+BUILD_ASAN ?= build-asan
+JOBS       ?= 2
+CMAKE_ARGS ?=
+PARAMS     ?= examples/table1.params
+
+.PHONY: all build run test test-unit test-asan deps bench clean help
+
+all: build
+
+build:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS) >/dev/null
+	cmake --build $(BUILD) -j $(JOBS)
+
+## make run: build and run the main job (Table 1, embedded RK4 core)
+run: build
+	./$(BUILD)/gearc --batch $(PARAMS) --summary
+
+deps:
+	./tools/install_deps.sh
+
+## make test: install what is missing, build, run every test
+test: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGEARC_TESTS=ON $(CMAKE_ARGS) >/dev/null
+	cmake --build $(BUILD) -j $(JOBS)
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	$(MAKE) --no-print-directory test-asan
+
+## the whole C test suite again under AddressSanitizer + UBSan
+test-asan:
+	cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=Debug -DGEARC_SANITIZE=ON -DGEARC_TESTS=ON $(CMAKE_ARGS) >/dev/null
+	cmake --build $(BUILD_ASAN) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir $(BUILD_ASAN) --output-on-failure -j $(JOBS) -LE nosan
+
+## make bench: speed figures (benchmarks, never timed tests)
+bench: build
+	./$(BUILD)/bench/gear_bench_double
+	./$(BUILD)/bench/gear_bench_float
+	./bench/bench_cli.sh ./$(BUILD)/gearc $(PARAMS)
+
+clean:
+	rm -rf $(BUILD) $(BUILD_ASAN)
+
+help:
+	@grep -E '^## ' Makefile | sed 's/^## //'

@@ -1,0 +1,11 @@
+# Benchmarks (make bench): figures printed, never asserted.
+foreach(kind double float)
+  set(lib gear_core)
+  if(kind STREQUAL "float")
+    set(lib gear_core_float)
+  endif()
+  add_executable(gear_bench_${kind} gear_bench.c)
+  target_compile_options(gear_bench_${kind} PRIVATE ${GEARC_C_FLAGS})
+  target_compile_definitions(gear_bench_${kind} PRIVATE _POSIX_C_SOURCE=200809L)
+  target_link_libraries(gear_bench_${kind} PRIVATE ${lib} m)
+endforeach()

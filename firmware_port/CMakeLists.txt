@@ -1,0 +1,75 @@
+# firmware_port/CMakeLists.txt - gearc's core linked into Cortex-M firmware
+# images for QEMU's MPS2 boards. A standalone project: configure it on its
+# own with the toolchain file; it compiles ../src/core/*.c itself.
+#
+#   cmake -S firmware_port -B firmware_port/build \
+#         -DCMAKE_TOOLCHAIN_FILE=firmware_port/cmake/arm-none-eabi.cmake
+#   cmake --build firmware_port/build
+#
+# Variants (core library gear_core_<v>, image gear_fw_<v>.elf):
+#   m4f_float   Cortex-M4F, hard float, GEAR_USE_FLOAT   -> mps2-an386
+#   m4f_double  Cortex-M4F, hard float ABI, double core  -> mps2-an386
+#   m3_double   Cortex-M3, soft float, double core       -> mps2-an385
+#   m3_float    Cortex-M3, soft float, GEAR_USE_FLOAT    -> mps2-an385
+cmake_minimum_required(VERSION 3.16)
+project(gearc_firmware C)
+
+if(NOT CMAKE_C_COMPILER_ID STREQUAL "GNU" OR NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+    message(FATAL_ERROR "configure with -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake")
+endif()
+
+set(GEAR_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. CACHE PATH "gearc source tree")
+set(GEAR_FW_OPT "-O2" CACHE STRING "optimisation flag of the images and the core")
+
+file(GLOB GEAR_CORE_SOURCES CONFIGURE_DEPENDS ${GEAR_ROOT}/src/core/*.c)
+if(NOT GEAR_CORE_SOURCES)
+    message(FATAL_ERROR "no core sources in ${GEAR_ROOT}/src/core")
+endif()
+
+set(GEAR_FW_APP_SOURCES
+    app/gear_app.c app/gear_cmd_script.c app/gear_fmt.c app/gear_selftest.c)
+set(GEAR_FW_MPS2_SOURCES
+    boards/mps2/startup.c boards/mps2/main.c boards/mps2/semihost.c
+    boards/mps2/systick.c boards/mps2/fault.c boards/mps2/bench.c
+    boards/mps2/errno.c)
+set(GEAR_FW_MPS2_LD ${CMAKE_CURRENT_SOURCE_DIR}/boards/mps2/mps2.ld)
+
+# gear_fw_variant(<name> <cpu flags list var> <float: ON|OFF>)
+function(gear_fw_variant name cpu_flags_var use_float)
+    set(cpu ${${cpu_flags_var}})
+    set(defs "")
+    if(use_float)
+        set(defs GEAR_USE_FLOAT)
+    endif()
+
+    # The copyable core: exactly the host's sources, no platform defines.
+    add_library(gear_core_${name} STATIC ${GEAR_CORE_SOURCES})
+    target_include_directories(gear_core_${name} PUBLIC ${GEAR_ROOT}/include)
+    target_compile_definitions(gear_core_${name} PUBLIC ${defs})
+    target_compile_options(gear_core_${name} PUBLIC ${cpu} ${GEAR_FW_OPT})
+
+    add_executable(gear_fw_${name} ${GEAR_FW_APP_SOURCES} ${GEAR_FW_MPS2_SOURCES})
+    set_target_properties(gear_fw_${name} PROPERTIES SUFFIX ".elf")
+    target_include_directories(gear_fw_${name} PRIVATE include app boards/mps2)
+    target_link_libraries(gear_fw_${name} PRIVATE gear_core_${name} m)
+    target_link_options(gear_fw_${name} PRIVATE ${cpu}
+        -T${GEAR_FW_MPS2_LD} -Wl,-Map=$<TARGET_FILE_DIR:gear_fw_${name}>/gear_fw_${name}.map)
+    set_target_properties(gear_fw_${name} PROPERTIES LINK_DEPENDS ${GEAR_FW_MPS2_LD})
+endfunction()
+
+gear_fw_variant(m4f_float GEAR_ARM_M4F_FLAGS ON)
+gear_fw_variant(m4f_double GEAR_ARM_M4F_FLAGS OFF)
+gear_fw_variant(m3_double GEAR_ARM_M3_FLAGS OFF)
+gear_fw_variant(m3_float GEAR_ARM_M3_FLAGS ON)
+
+# Freestanding check of the core (M4F, float and double): the core must
+# compile with -ffreestanding; only <math.h> comes from the C library.
+foreach(real float double)
+    add_library(gear_core_freestanding_${real} OBJECT ${GEAR_CORE_SOURCES})
+    target_include_directories(gear_core_freestanding_${real} PRIVATE ${GEAR_ROOT}/include)
+    target_compile_options(gear_core_freestanding_${real} PRIVATE
+        ${GEAR_ARM_M4F_FLAGS} ${GEAR_FW_OPT} -ffreestanding)
+    if(real STREQUAL "float")
+        target_compile_definitions(gear_core_freestanding_${real} PRIVATE GEAR_USE_FLOAT)
+    endif()
+endforeach()

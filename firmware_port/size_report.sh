@@ -1,0 +1,102 @@
+#!/bin/sh
+# size_report.sh - build the firmware images (make firmware) and print:
+#   - text/data/bss of the core objects per variant and of each image
+#   - the model's RAM: sizeof(gear_model) + sizeof(gear_rk4), float/double
+#   - instructions per RK4 step (and per 1 ms tick of the periodic task) on
+#     the emulated CPUs
+# Method for instructions: the image's "bench" mode under QEMU with
+# -icount shift=0, where each guest instruction advances virtual time by
+# exactly 1 ns; SysTick counts the 25 MHz core clock of that virtual time.
+# The image first times a calibration loop of known length (2 instructions
+# per iteration, 1e6 iterations) to get instructions per SysTick count
+# (measured: 40.0), then times N gear_rk4_step() calls on the Table 1 case
+# (h = 1e-4/59, after 100 warm-up steps). Figures include ~4 instructions of
+# loop/call overhead per step. Benchmarks, not tests: the targets are
+# printed beside the figures and never fail the script.
+# Environment: GEAR_FW_BUILD (default firmware_port/build), BENCH_STEPS.
+set -u
+FW="$(cd "$(dirname "$0")" && pwd)"
+ROOT="$(cd "$FW/.." && pwd)"
+B="${GEAR_FW_BUILD:-$FW/build}"
+STEPS="${BENCH_STEPS:-2000}"
+
+cmake -S "$FW" -B "$B" -DCMAKE_TOOLCHAIN_FILE="$FW/cmake/arm-none-eabi.cmake" \
+    -DGEAR_ROOT="$ROOT" >/dev/null && cmake --build "$B" -j 2 >/dev/null || {
+    echo "size_report.sh: build failed (run cmake --build $B)" >&2
+    exit 1
+}
+opt="$(sed -n 's/^GEAR_FW_OPT:STRING=//p' "$B/CMakeCache.txt")"
+
+echo "== core objects (arm-none-eabi-size, $opt; flash = text + data)"
+for v in m4f_float m4f_double m3_double m3_float; do
+    echo "-- $v"
+    arm-none-eabi-size -t "$B/libgear_core_$v.a" | awk '
+        NR == 1 {printf "   %7s %7s %7s  %s\n", "text", "data", "bss", "object"; next}
+        {n = $6; if ($NF == "(TOTALS)") n = "TOTAL"; else sub(/.*\//, "", n); sub(/ \(ex.*/, "", n)
+         printf "   %7d %7d %7d  %s\n", $1, $2, $3, n}'
+done
+
+# The same core at -Os (size-optimised firmware builds), M4F float/double.
+for real in float double; do
+    def=""; [ "$real" = float ] && def="-DGEAR_USE_FLOAT"
+    mkdir -p "$B/core_Os_$real"
+    for src in "$ROOT"/src/core/*.c; do
+        # shellcheck disable=SC2086
+        arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 \
+            -std=c99 -ffp-contract=off -ffunction-sections -fdata-sections -Os $def \
+            -I"$ROOT/include" -c "$src" -o "$B/core_Os_$real/$(basename "$src" .c).o" || exit 1
+    done
+    printf "%s m4f_%s at -Os: %s bytes text+data\n" "--" "$real" \
+        "$(arm-none-eabi-size -t "$B"/core_Os_$real/*.o | awk '$NF == "(TOTALS)" {print $1 + $2}')"
+done
+
+echo "== images (whole firmware: core + app + board + libm/libgcc)"
+arm-none-eabi-size "$B"/gear_fw_*.elf | awk '{printf "   %7s %7s %7s  %s\n", $1, $2, $3, $NF}' |
+    sed 's|/.*/||'
+
+probe_size() { # REAL SYMBOL: size from nm -S (hex) as decimal
+    hex="$(arm-none-eabi-nm -S "$B/sizeof_probe_$1.o" | awk -v s="$2" '$4 == s {print $2}')"
+    echo $((0x$hex))
+}
+
+# sizeof probe: compiled for the target, sizes read back with nm -S.
+probe="$B/sizeof_probe.c"
+cat >"$probe" <<'PROBE'
+#include "gear/gear.h"
+char gear_probe_model[sizeof(gear_model)];
+char gear_probe_rk4[sizeof(gear_rk4)];
+char gear_probe_total[sizeof(gear_model) + sizeof(gear_rk4)];
+PROBE
+echo "== model RAM: sizeof(gear_model) + sizeof(gear_rk4), Cortex-M (target: float <= 256 B)"
+for real in float double; do
+    def=""; [ "$real" = float ] && def="-DGEAR_USE_FLOAT"
+    # shellcheck disable=SC2086
+    arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 \
+        -std=c99 -fno-common $def -I"$ROOT/include" -c "$probe" -o "$B/sizeof_probe_$real.o" || exit 1
+    printf "   %-6s gear_model %4d + gear_rk4 %4d = %4d bytes\n" "$real" \
+        "$(probe_size "$real" gear_probe_model)" "$(probe_size "$real" gear_probe_rk4)" \
+        "$(probe_size "$real" gear_probe_total)"
+done
+
+echo "== instructions (QEMU -icount shift=0, SysTick-timed, $STEPS steps)"
+for v in m4f_float m4f_double m3_float m3_double; do
+    "$FW/run_qemu.sh" --icount "$B/gear_fw_$v.elf" bench "$STEPS" 2>/dev/null >"$B/bench_$v.txt"
+    step="$(sed -n 's/^bench: instr_per_rk4_step=//p' "$B/bench_$v.txt")"
+    tick="$(sed -n 's/^bench: instr_per_tick_1ms=//p' "$B/bench_$v.txt")"
+    sub="$(sed -n 's/^bench: substeps_per_tick=//p' "$B/bench_$v.txt")"
+    cal="$(sed -n 's/^bench: instr_per_systick_count=//p' "$B/bench_$v.txt")"
+    printf "   %-10s %9s instr/RK4 step   %11s instr per 1 ms tick (%s substeps)   [calib %s instr/count]\n" \
+        "$v" "${step:-?}" "${tick:-?}" "${sub:-?}" "${cal:-?}"
+done
+
+core_text() { arm-none-eabi-size -t "$B/libgear_core_$1.a" | awk '$NF == "(TOTALS)" {print $1 + $2}'; }
+verdict() { awk -v a="$1" -v b="$2" 'BEGIN {print (a + 0 <= b + 0) ? "ok" : "OVER"}'; }
+ff="$(sed -n 's/^bench: instr_per_rk4_step=//p' "$B/bench_m4f_float.txt")"
+fd="$(sed -n 's/^bench: instr_per_rk4_step=//p' "$B/bench_m4f_double.txt")"
+ram="$(probe_size float gear_probe_total)"
+fl="$(core_text m4f_float)"
+echo "== targets (benchmarks, not tests)"
+echo "   M4F float  instr/step $ff <= 400:   $(verdict "$ff" 400)"
+echo "   M4F double instr/step $fd <= 8000:  $(verdict "$fd" 8000)"
+echo "   core flash (m4f_float) $fl B <= 4096: $(verdict "$fl" 4096)"
+echo "   model RAM (float) $ram B <= 256:     $(verdict "$ram" 256)"

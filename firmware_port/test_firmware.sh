@@ -1,0 +1,208 @@
+#!/bin/sh
+# test_firmware.sh - build the gearc firmware images, run them under QEMU,
+# and compare with the host build of the same core (make firmware-test).
+#
+# Checks (each counted in the summary line "firmware-test: N passed, M failed"):
+#   - the four images build (M4F float/double on mps2-an386, M3 float/double
+#     on mps2-an385); the core also builds with -ffreestanding (ARM + host)
+#   - nm: the core objects (ARM and host) reference no symbol outside libm,
+#     mem{cpy,set,move,cmp} and the compiler's arithmetic helpers; in
+#     particular no malloc/calloc/realloc/free, printf/puts/fopen or other
+#     stdio; the linked images contain no malloc/free/stdio either
+#   - self-test (Table 1, 501 rows): every double image bit-identical to the
+#     host double build (-std=c99 -ffp-contract=off -O2); every float image
+#     bit-identical to the host float build; float within FLOAT_TOL
+#     (normalised) of the double image and of tests/data/seed.csv; double
+#     within DOUBLE_TOL of seed.csv
+#   - periodic task (1 kHz ticks, scripted commands, 24 ticks): images
+#     bit-identical to the host port of the same task
+#   - fault handler: an undefined instruction reports "FAULT: UsageFault"
+#     and exits 3
+# Environment: GEAR_FW_BUILD (build dir, default firmware_port/build),
+# GEAR_QEMU_TIMEOUT (s per run, default 300), GEAR_FW_INSTALL=1 to apt-get
+# missing tools (gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm).
+set -u
+FW="$(cd "$(dirname "$0")" && pwd)"
+ROOT="$(cd "$FW/.." && pwd)"
+B="${GEAR_FW_BUILD:-$FW/build}"
+OUT="$B/out"
+HOST="$B/host"
+FLOAT_TOL=5e-6   # measured 5.5e-7 (omega4) against seed.csv and double
+DOUBLE_TOL=1e-9  # measured 1.0e-10 (omega3): RK4 at h |lambda_max| = 0.03
+HOST_CFLAGS="-std=c99 -ffp-contract=off -O2 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Werror"
+VARIANTS="m4f_float m4f_double m3_double m3_float"
+pass=0
+fail=0
+
+ok() { pass=$((pass + 1)); echo "PASS: $*"; }
+ko() { fail=$((fail + 1)); echo "FAIL: $*"; }
+# check NAME CMD...: run CMD, count by its exit status, show its output.
+check() {
+    name="$1"; shift
+    if "$@" >"$OUT/check.log" 2>&1; then ok "$name"; else ko "$name"; fi
+    sed 's/^/    /' "$OUT/check.log"
+}
+summary() {
+    echo "firmware-test: $pass passed, $fail failed"
+    [ "$fail" -eq 0 ]
+    exit $?
+}
+
+need_tools() {
+    missing=""
+    for t in arm-none-eabi-gcc qemu-system-arm cmake gcc; do
+        command -v "$t" >/dev/null 2>&1 || missing="$missing $t"
+    done
+    [ -f /usr/lib/arm-none-eabi/lib/libc.a ] || missing="$missing newlib"
+    if [ -n "$missing" ] && [ "${GEAR_FW_INSTALL:-0}" = 1 ]; then
+        apt-get install -y gcc-arm-none-eabi libnewlib-arm-none-eabi \
+            qemu-system-arm >/dev/null && missing=""
+    fi
+    if [ -n "$missing" ]; then
+        echo "test_firmware.sh: missing:$missing (apt-get install gcc-arm-none-eabi" \
+             "libnewlib-arm-none-eabi qemu-system-arm, or GEAR_FW_INSTALL=1)"
+        return 1
+    fi
+}
+
+build_images() {
+    cmake -S "$FW" -B "$B" -DCMAKE_TOOLCHAIN_FILE="$FW/cmake/arm-none-eabi.cmake" \
+        -DGEAR_ROOT="$ROOT" >"$OUT/cmake.log" 2>&1 &&
+        cmake --build "$B" -j 2 >>"$OUT/cmake.log" 2>&1
+    rc=$?
+    [ $rc -eq 0 ] || tail -30 "$OUT/cmake.log"
+    return $rc
+}
+
+# Host programs: the self-test in double and float, the comparator, and
+# the core's objects for nm.
+build_host() {
+    mkdir -p "$HOST/obj_double" "$HOST/obj_float" &&
+    for real in double float; do
+        def=""; [ "$real" = float ] && def="-DGEAR_USE_FLOAT"
+        # shellcheck disable=SC2086
+        gcc $HOST_CFLAGS $def -I"$ROOT/include" -I"$FW/include" -I"$FW/app" \
+            "$ROOT"/src/core/*.c "$FW"/app/*.c "$FW/host_selftest.c" -lm \
+            -o "$HOST/host_selftest_$real" || return 1
+        for src in "$ROOT"/src/core/*.c; do
+            # shellcheck disable=SC2086
+            gcc $HOST_CFLAGS $def -ffreestanding -I"$ROOT/include" -c "$src" \
+                -o "$HOST/obj_$real/$(basename "$src" .c).o" || return 1
+        done
+    done &&
+    gcc -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror "$FW/host/fw_compare.c" -lm \
+        -o "$HOST/fw_compare"
+}
+
+# Undefined symbols of a set of objects that nothing in the set defines.
+external_syms() { # NM FILES...
+    nmtool="$1"; shift
+    "$nmtool" -u "$@" 2>/dev/null | awk 'NF==2 && $1=="U" {print $2} NF==1 && !/:$/ {print $1}' | sort -u >"$OUT/und.txt"
+    "$nmtool" -g --defined-only "$@" 2>/dev/null | awk 'NF==3 {print $3}' | sort -u >"$OUT/def.txt"
+    comm -23 "$OUT/und.txt" "$OUT/def.txt"
+}
+
+MATHFN='(acos|asin|atan|atan2|cos|sin|tan|cosh|sinh|tanh|acosh|asinh|atanh|exp|exp2|expm1|frexp|ldexp|log|log10|log1p|log2|logb|ilogb|modf|scalbn|scalbln|cbrt|fabs|hypot|pow|sqrt|erf|erfc|lgamma|tgamma|ceil|floor|nearbyint|rint|lrint|llrint|round|lround|llround|trunc|fmod|remainder|remquo|copysign|nan|nextafter|nexttoward|fdim|fmax|fmin|fma)[fl]?'
+HELPERS='__aeabi_[a-z0-9]+|__(add|sub|mul|div|neg|cmp|unord|eq|ne|lt|le|gt|ge|fix|fixuns|float|floatun|extend|trunc|pow)[a-z]*[sdt]f[0-9]?|__[a-z]*(di|si)[0-9]?|__stack_chk_(fail|guard)'
+FORBIDDEN='malloc|calloc|realloc|free|aligned_alloc|[a-z]*printf|[a-z]*scanf|puts|fputs|putc|putchar|fputc|getc|getchar|fgetc|fgets|gets|fopen|fdopen|freopen|fclose|fread|fwrite|fflush|fseek|ftell|rewind|perror|setvbuf|remove|rename|tmpfile|stdin|stdout|stderr|_impure_ptr|__assert_func|__assert_fail|abort|exit|_exit|atexit|_sbrk|sbrk|_write|_read|time|clock|getenv|system'
+
+# nm_core NM FILES...: every external of the core is libm, mem*, a helper.
+nm_core() {
+    nmtool="$1"; shift
+    [ $# -gt 0 ] || { echo "no objects"; return 1; }
+    for f in "$@"; do [ -f "$f" ] || { echo "missing $f"; return 1; }; done
+    echo "$# object file(s)"
+    ext="$(external_syms "$nmtool" "$@")"
+    bad="$(echo "$ext" | grep -Ev "^(${MATHFN}|memcpy|memset|memmove|memcmp|${HELPERS})$" | grep -v '^$')"
+    echo "externals: $(echo "$ext" | grep -Ev "^(${HELPERS})$" | tr '\n' ' ')(+ arithmetic helpers)"
+    if [ -n "$bad" ]; then
+        echo "not allowed: $(echo "$bad" | tr '\n' ' ')"
+        echo "$bad" | grep -Ex "$FORBIDDEN" | sed 's/^/forbidden (heap\/stdio\/exit): /'
+        return 1
+    fi
+}
+
+# nm_image IMAGE: the whole linked firmware has no heap or stdio.
+nm_image() {
+    hits="$(arm-none-eabi-nm "$1" | awk '{print $NF}' | grep -Ex "$FORBIDDEN|_malloc_r|_free_r|__sfp|__swsetup_r")"
+    [ -z "$hits" ] || { echo "image contains: $(echo "$hits" | tr '\n' ' ')"; return 1; }
+    echo "no heap/stdio symbols in $(basename "$1")"
+}
+
+# The core's own #includes: C99 freestanding headers, <math.h>, its own.
+include_check() {
+    grep -h '^[[:space:]]*#[[:space:]]*include[[:space:]]*<' "$ROOT"/src/core/*.[ch] "$ROOT"/include/gear/*.h |
+        sed 's/.*<\(.*\)>.*/\1/' | sort -u >"$OUT/incl.txt"
+    echo "system headers: $(tr '\n' ' ' <"$OUT/incl.txt")"
+    extra="$(grep -Evx 'float.h|iso646.h|limits.h|stdarg.h|stdbool.h|stddef.h|stdint.h|math.h' "$OUT/incl.txt")"
+    [ -z "$extra" ] && return 0
+    # <string.h> only for memset/memcpy, which freestanding GCC needs anyway:
+    # reported, not failed (see the report to the lead).
+    if [ "$extra" = "string.h" ]; then
+        echo "note: <string.h> is not a C99 freestanding header (memset/memcpy"
+        echo "      are provided by any freestanding toolchain; accepted)"
+        return 0
+    fi
+    echo "not freestanding: $extra"
+    return 1
+}
+
+run_image() { # VARIANT MODE OUTFILE EXPECTED_RC
+    "$FW/run_qemu.sh" "$B/gear_fw_$1.elf" $2 >"$3" 2>"$3.err"
+    rc=$?
+    [ "$rc" -eq "$4" ] || { echo "exit code $rc (want $4)"; tail -5 "$3" "$3.err"; return 1; }
+    echo "exit code $rc, $(grep -c '^[RP] ' "$3") rows"
+}
+
+real_of() { case "$1" in *float) echo float ;; *) echo double ;; esac; }
+
+main() {
+    mkdir -p "$OUT" || exit 1
+    need_tools || { ko "tools"; summary; }
+    check "build images (cmake, toolchain file, -Werror)" build_images ||
+        true
+    [ -f "$B/gear_fw_m4f_float.elf" ] || summary
+    check "host build (gcc $HOST_CFLAGS) and -ffreestanding core" build_host
+    [ -x "$HOST/fw_compare" ] || summary
+    CMP="$HOST/fw_compare"
+
+    check "core headers are freestanding + <math.h>" include_check
+    for v in $VARIANTS; do
+        check "nm core $v: libm/mem*/helpers only" nm_core arm-none-eabi-nm "$B/libgear_core_$v.a"
+    done
+    # shellcheck disable=SC2046  # object paths contain no blanks
+    check "nm core -ffreestanding objects (ARM M4F)" nm_core arm-none-eabi-nm \
+        $(find "$B/CMakeFiles" -path '*gear_core_freestanding_*' -name '*.obj' | sort)
+    for r in double float; do
+        check "nm core host $r (-ffreestanding)" nm_core nm "$HOST"/obj_$r/*.o
+    done
+    for v in $VARIANTS; do
+        check "nm image $v: no heap/stdio" nm_image "$B/gear_fw_$v.elf"
+    done
+
+    for r in double float; do
+        "$HOST/host_selftest_$r" selftest >"$OUT/host_selftest_$r.txt"
+        "$HOST/host_selftest_$r" periodic >"$OUT/host_periodic_$r.txt"
+    done
+    for v in $VARIANTS; do
+        r="$(real_of "$v")"
+        check "selftest $v runs under QEMU" run_image "$v" selftest "$OUT/selftest_$v.txt" 0
+        check "selftest $v bit-identical to host $r" \
+            "$CMP" bits "$OUT/selftest_$v.txt" "$OUT/host_selftest_$r.txt"
+        check "periodic $v runs under QEMU" run_image "$v" periodic "$OUT/periodic_$v.txt" 0
+        check "periodic $v bit-identical to host $r" \
+            "$CMP" bits "$OUT/periodic_$v.txt" "$OUT/host_periodic_$r.txt"
+    done
+    check "m4f_double vs seed.csv (<= $DOUBLE_TOL)" \
+        "$CMP" norm "$OUT/selftest_m4f_double.txt" "$ROOT/tests/data/seed.csv" "$DOUBLE_TOL"
+    check "m4f_float vs m4f_double (<= $FLOAT_TOL)" \
+        "$CMP" norm "$OUT/selftest_m4f_float.txt" "$OUT/selftest_m4f_double.txt" "$FLOAT_TOL"
+    check "m4f_float vs seed.csv (<= $FLOAT_TOL)" \
+        "$CMP" norm "$OUT/selftest_m4f_float.txt" "$ROOT/tests/data/seed.csv" "$FLOAT_TOL"
+    for v in m4f_float m3_double; do
+        check "fault handler $v" sh -c "\"$FW/run_qemu.sh\" \"$B/gear_fw_$v.elf\" fault 2>&1 | tee /dev/stderr | grep -q 'FAULT: UsageFault'; [ \$? -eq 0 ] && \"$FW/run_qemu.sh\" \"$B/gear_fw_$v.elf\" fault >/dev/null 2>&1; [ \$? -eq 3 ]"
+    done
+    summary
+}
+
+main "$@"

@@ -1,0 +1,61 @@
+/*
+ * gear_cli.h - private to the CLI: parsed options, and the points where the
+ * modes and solvers beyond the core (ARKode, HIL, analysis) plug in
+ * (gear_cli_modes.c).
+ */
+#ifndef GEAR_CLI_H
+#define GEAR_CLI_H
+
+#include "gear_case.h"
+#include "gear_run.h"
+
+typedef enum gear_cli_mode {
+    GEAR_CLI_NONE = 0,
+    GEAR_CLI_BATCH,
+    GEAR_CLI_CHECK,
+    GEAR_CLI_HELP,
+    GEAR_CLI_VERSION,
+    GEAR_CLI_HIL,
+    GEAR_CLI_MODES,
+    GEAR_CLI_EXPORT
+} gear_cli_mode;
+
+#define GEAR_CLI_MAXEXTRA 32
+
+typedef struct gear_cli {
+    gear_cli_mode mode;
+    const char *file;
+    const char *out_path;
+    int summary;
+    const char *set[GEAR_CASE_MAXSET];
+    size_t n_set;
+    char *owned[GEAR_CASE_MAXSET]; /* strings built for alias options */
+    size_t n_owned;
+    /* options of the other modes, kept raw: name and value */
+    const char *extra_name[GEAR_CLI_MAXEXTRA];
+    const char *extra_value[GEAR_CLI_MAXEXTRA];
+    size_t n_extra;
+} gear_cli;
+
+/* 1 when a is a mode option taking FILE (--batch, --check, --hil, ...). */
+int gear_cli_mode_option(const char *a, gear_cli *o);
+
+/* Options of the other modes; advances *i past a value. 0 when known. */
+int gear_cli_extra_option(int argc, char **argv, int *i, gear_cli *o);
+
+/* Value of an extra option, or NULL. */
+const char *gear_cli_extra(const gear_cli *o, const char *name);
+
+/* Solver by name; NULL with a message when unknown or not built in. */
+gear_solver_fn gear_cli_solver(const char *name, char *msg);
+
+/* Hooks for --summary and --check output of the other modules. */
+void gear_cli_summary_extra(const gear_run *r, const gear_stats *st);
+void gear_cli_check_extra(const gear_run *r);
+
+/* Run a mode other than batch/check (HIL, modes, export). Exit code. */
+int gear_cli_run_mode(const gear_cli *o, gear_run *r);
+
+void gear_cli_free(gear_cli *o);
+
+#endif /* GEAR_CLI_H */

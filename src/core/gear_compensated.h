@@ -1,0 +1,51 @@
+/* gear_compensated.h - private: error-free transformations (Knuth's two-sum,
+ * Dekker's two-product) that keep the input-shaft angle and rate to about
+ * twice gear_real's precision over long runs. Needs -ffp-contract=off and no
+ * -ffast-math (the build sets both). */
+#ifndef GEAR_COMPENSATED_H
+#define GEAR_COMPENSATED_H
+
+#include "gear/gear.h"
+
+#if GEAR_REAL_IS_FLOAT
+#define GEAR_SPLITTER GEAR_R(4097.0)       /* 2^12 + 1 */
+#define GEAR_TWO_PI_HI GEAR_R(6.28318548203)
+#define GEAR_TWO_PI_LO GEAR_R(-1.74845553e-07)
+#else
+#define GEAR_SPLITTER GEAR_R(134217729.0)  /* 2^27 + 1 */
+#define GEAR_TWO_PI_HI GEAR_R(6.283185307179586)
+#define GEAR_TWO_PI_LO GEAR_R(2.4492935982947064e-16)
+#endif
+
+/* s + e = a + b exactly. */
+static inline void gear_two_sum(gear_real a, gear_real b, gear_real *s,
+                                gear_real *e)
+{
+    const gear_real sum = a + b;
+    const gear_real bb = sum - a;
+    *e = (a - (sum - bb)) + (b - bb);
+    *s = sum;
+}
+
+/* s + e = a + b exactly, for |a| >= |b| (or a == 0). */
+static inline void gear_fast_two_sum(gear_real a, gear_real b, gear_real *s,
+                                     gear_real *e)
+{
+    const gear_real sum = a + b;
+    *e = b - (sum - a);
+    *s = sum;
+}
+
+/* p + e = a * b exactly (no overflow assumed). */
+static inline void gear_two_prod(gear_real a, gear_real b, gear_real *p,
+                                 gear_real *e)
+{
+    const gear_real ca = GEAR_SPLITTER * a, cb = GEAR_SPLITTER * b;
+    const gear_real ah = ca - (ca - a), al = a - ah;
+    const gear_real bh = cb - (cb - b), bl = b - bh;
+    const gear_real prod = a * b;
+    *e = ((ah * bh - prod) + ah * bl + al * bh) + al * bl;
+    *p = prod;
+}
+
+#endif /* GEAR_COMPENSATED_H */

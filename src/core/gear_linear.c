@@ -1,0 +1,207 @@
+/* gear_linear.c - the model's linear system x' = A x + B u (u = Tin, Tout, 1)
+ * in the relative coordinates of gear.h, its spectral radius, and the RK4
+ * stability limit and automatic step derived from it. Init-time only. */
+#include <math.h>
+#include <string.h>
+
+#include "gear/gear.h"
+
+#define NZ 6 /* vibration subsystem: s1, d, s2, v1, vd, v2 */
+
+/* The acceleration of body i (0..3) as a row over the state (8) and the
+ * inputs (3): the same equations (1)-(4) as gear_model_deriv, linear. */
+static void accel_rows(const gear_params *p, double a[4][GEAR_NX],
+                       double b[4][3])
+{
+    memset(a, 0, sizeof(double) * 4 * GEAR_NX);
+    memset(b, 0, sizeof(double) * 4 * 3);
+    a[0][GEAR_X_S1] = -p->kc / p->Im;
+    a[0][GEAR_X_V1] = -p->qc / p->Im;
+    b[0][0] = 1.0 / p->Im;
+    a[1][GEAR_X_S1] = p->kc / p->Ip;
+    a[1][GEAR_X_V1] = p->qc / p->Ip;
+    a[1][GEAR_X_D] = -p->rp * p->kmb / p->Ip;
+    a[1][GEAR_X_VD] = -p->rp * p->qmb / p->Ip;
+    b[1][2] = -p->fc * p->rp / p->Ip;
+    a[2][GEAR_X_D] = p->rg * p->kmb / p->Ig;
+    a[2][GEAR_X_VD] = p->rg * p->qmb / p->Ig;
+    a[2][GEAR_X_S2] = -p->kc / p->Ig;
+    a[2][GEAR_X_V2] = -p->qc / p->Ig;
+    b[2][2] = p->fc * p->rg / p->Ig;
+    a[3][GEAR_X_S2] = p->kc / p->IL;
+    a[3][GEAR_X_V2] = p->qc / p->IL;
+    b[3][1] = -1.0 / p->IL;
+}
+
+/* row = ca * accel[i] + cb * accel[j] */
+static void combine(double *row, double *brow, double a[4][GEAR_NX],
+                    double b[4][3], int i, double ci, int j, double cj)
+{
+    int k;
+    for (k = 0; k < GEAR_NX; ++k) {
+        row[k] = ci * a[i][k] + cj * a[j][k];
+    }
+    for (k = 0; k < 3; ++k) {
+        brow[k] = ci * b[i][k] + cj * b[j][k];
+    }
+}
+
+void gear_linear_system(const gear_params *p, double A[GEAR_NX][GEAR_NX],
+                        double B[GEAR_NX][3])
+{
+    double a[4][GEAR_NX], b[4][3];
+    accel_rows(p, a, b);
+    memset(A, 0, sizeof(double) * GEAR_NX * GEAR_NX);
+    memset(B, 0, sizeof(double) * GEAR_NX * 3);
+    A[GEAR_X_TH1][GEAR_X_W1] = 1.0;
+    A[GEAR_X_S1][GEAR_X_V1] = 1.0;
+    A[GEAR_X_D][GEAR_X_VD] = 1.0;
+    A[GEAR_X_S2][GEAR_X_V2] = 1.0;
+    combine(A[GEAR_X_W1], B[GEAR_X_W1], a, b, 0, 1.0, 0, 0.0);
+    combine(A[GEAR_X_V1], B[GEAR_X_V1], a, b, 0, 1.0, 1, -1.0);
+    combine(A[GEAR_X_VD], B[GEAR_X_VD], a, b, 1, p->rp, 2, -p->rg);
+    combine(A[GEAR_X_V2], B[GEAR_X_V2], a, b, 2, 1.0, 3, -1.0);
+}
+
+static double max_abs(const double *M, int n)
+{
+    double m = 0.0;
+    int i;
+    for (i = 0; i < n * n; ++i) {
+        const double v = fabs(M[i]);
+        m = v > m ? v : m;
+    }
+    return m;
+}
+
+/* C = A B for n x n row-major matrices; C may not alias A or B. */
+static void matmul(const double *A, const double *B, double *C, int n)
+{
+    int i, j, k;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            double s = 0.0;
+            for (k = 0; k < n; ++k) {
+                s += A[i * n + k] * B[k * n + j];
+            }
+            C[i * n + j] = s;
+        }
+    }
+}
+
+double gear_spectral_radius(const double *M, int n)
+{
+    /* rho = lim ||M^k||^(1/k), k = 2^m: square, normalise, and sum the logs
+     * of the norms with weights 2^-i. */
+    double X[GEAR_NX * GEAR_NX], Y[GEAR_NX * GEAR_NX];
+    double norm = max_abs(M, n), log_rho, weight = 1.0;
+    int i, j;
+    if (n < 1 || n > GEAR_NX || !(norm > 0.0) || !isfinite(norm)) {
+        return isfinite(norm) ? 0.0 : norm;
+    }
+    log_rho = log(norm);
+    for (j = 0; j < n * n; ++j) {
+        X[j] = M[j] / norm;
+    }
+    for (i = 1; i <= GEAR_SPECTRAL_SQUARINGS; ++i) {
+        matmul(X, X, Y, n);
+        norm = max_abs(Y, n);
+        if (!(norm > 0.0)) {
+            return 0.0; /* nilpotent */
+        }
+        weight *= 0.5;
+        log_rho += weight * log(norm);
+        for (j = 0; j < n * n; ++j) {
+            X[j] = Y[j] / norm;
+        }
+    }
+    return exp(log_rho);
+}
+
+/* The vibration subsystem (no rigid-body integrators) of A. */
+static void vibration_block(const gear_params *p, double Az[NZ * NZ])
+{
+    static const int idx[NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
+                                GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
+    double A[GEAR_NX][GEAR_NX], B[GEAR_NX][3];
+    int i, j;
+    gear_linear_system(p, A, B);
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            Az[i * NZ + j] = A[idx[i]][idx[j]];
+        }
+    }
+}
+
+/* R = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 by Horner. */
+static void rk4_amplification(const double *A, double h, double *R, int n)
+{
+    double T[GEAR_NX * GEAR_NX];
+    int i, j, k;
+    for (j = 0; j < n * n; ++j) {
+        R[j] = (j % (n + 1) == 0) ? 1.0 : 0.0;
+    }
+    for (k = 4; k >= 1; --k) {
+        /* R <- I + (h/k) A R */
+        matmul(A, R, T, n);
+        for (i = 0; i < n * n; ++i) {
+            R[i] = T[i] * (h / (double)k) + ((i % (n + 1) == 0) ? 1.0 : 0.0);
+        }
+    }
+}
+
+static double vibration_rk4_radius(const double *Az, double h)
+{
+    double R[NZ * NZ];
+    rk4_amplification(Az, h, R, NZ);
+    return gear_spectral_radius(R, NZ);
+}
+
+double gear_rk4_amplification_radius(const gear_params *p, double h)
+{
+    double Az[NZ * NZ];
+    vibration_block(p, Az);
+    return vibration_rk4_radius(Az, h);
+}
+
+#define GEAR_STABLE_TOL 1e-9
+
+void gear_stability_figures(const gear_params *p, double *lambda_max,
+                            double *h_max)
+{
+    double Az[NZ * NZ], lo = 0.0, hi;
+    int i;
+    vibration_block(p, Az);
+    *lambda_max = gear_spectral_radius(Az, NZ);
+    if (!(*lambda_max > 0.0)) {
+        *h_max = HUGE_VAL; /* no vibration dynamics: any step is stable */
+        return;
+    }
+    hi = 4.0 / *lambda_max;
+    for (i = 0; i < 60 && vibration_rk4_radius(Az, hi) <= 1.0 + GEAR_STABLE_TOL;
+         ++i) {
+        lo = hi;
+        hi *= 2.0;
+    }
+    for (i = 0; i < 48; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        if (vibration_rk4_radius(Az, mid) <= 1.0 + GEAR_STABLE_TOL) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    *h_max = lo;
+}
+
+double gear_auto_step(const gear_model *m, double output_dt)
+{
+    double n = ceil(output_dt * m->lambda_max / GEAR_AUTO_H_LAMBDA);
+    if (!(n >= 1.0)) {
+        n = 1.0;
+    }
+    while (output_dt / n > m->h_max) {
+        n += 1.0;
+    }
+    return output_dt / n;
+}

@@ -1,0 +1,106 @@
+/* gear_state.c - initial conditions and the absolute angles and rates. */
+#include <math.h>
+
+#include "gear/gear.h"
+
+#define TWO_PI 6.283185307179586476925286766559
+
+/* Deflections of the steady state under constant torques: uniform
+ * acceleration alpha of the rigid chain (zero relative rates), from
+ * eqs. (1), (2) and (4) with all relative accelerations zero. */
+int gear_steady_deflections(const gear_params *p, double tin, double tout,
+                            double *s1, double *d, double *s2)
+{
+    const double alpha = gear_rigid_accel(p, tin, tout);
+    const double alpha_gear = alpha * p->rp / p->rg;
+    if (!(p->kc > 0.0 && p->kmb > 0.0)) {
+        return GEAR_ERR_NO_STEADY;
+    }
+    *s1 = (tin - p->Im * alpha) / p->kc;
+    *s2 = (p->IL * alpha_gear + tout) / p->kc;
+    *d = (p->kc * *s1 - p->Ip * alpha - p->fc * p->rp) / (p->rp * p->kmb);
+    return GEAR_OK;
+}
+
+void gear_split_double(double v, gear_real *hi, gear_real *lo)
+{
+    /* The volatile keeps the rounded hi from being folded away: GCC 12's
+     * SLP vectorizer was seen to turn (float)(v - (double)(float)v) into 0. */
+    volatile gear_real rounded = (gear_real)v;
+    *hi = rounded;
+    *lo = (gear_real)(v - (double)*hi);
+}
+
+static void split_angle(double theta, gear_state *s)
+{
+    const double rev = floor(theta / TWO_PI);
+    s->rev = (int32_t)rev;
+    gear_split_double(theta - rev * TWO_PI, &s->x[GEAR_X_TH1], &s->th1_lo);
+}
+
+int gear_state_init(gear_state *self, const gear_model *m, gear_start start,
+                    double omega0, double theta0, gear_time t0)
+{
+    double s1 = 0.0, d = 0.0, s2 = 0.0;
+    int i;
+    if (self == NULL || m == NULL) {
+        return GEAR_ERR_NULL;
+    }
+    if (!isfinite(omega0) || !isfinite(theta0) || !isfinite(t0)) {
+        return GEAR_ERR_NONFINITE;
+    }
+    if (fabs(theta0) > 2147483647.0 * TWO_PI) {
+        return GEAR_ERR_RANGE;
+    }
+    if (start == GEAR_START_STEADY) {
+        gear_real tin, tout;
+        int err;
+        gear_model_torques(m, t0, t0, &tin, &tout);
+        err = gear_steady_deflections(m->p, (double)tin, (double)tout, &s1, &d,
+                                      &s2);
+        if (err != GEAR_OK) {
+            return err;
+        }
+    } else if (start != GEAR_START_REST) {
+        return GEAR_ERR_RANGE;
+    }
+    for (i = 0; i < GEAR_NX; ++i) {
+        self->x[i] = GEAR_R(0.0);
+    }
+    split_angle(theta0, self);
+    self->x[GEAR_X_S1] = (gear_real)s1;
+    self->x[GEAR_X_D] = (gear_real)d;
+    self->x[GEAR_X_S2] = (gear_real)s2;
+    gear_split_double(omega0, &self->x[GEAR_X_W1], &self->w1_lo);
+    return GEAR_OK;
+}
+
+void gear_state_absolute(const gear_state *self, const gear_model *m,
+                         double theta[4], double omega[4])
+{
+    const gear_real *x = self->x;
+    if (theta != NULL) {
+        theta[0] = (double)self->rev * TWO_PI + (double)x[GEAR_X_TH1] +
+                   (double)self->th1_lo;
+        theta[1] = theta[0] - (double)x[GEAR_X_S1];
+        theta[2] = m->rp_over_rg * theta[1] - (double)x[GEAR_X_D] * m->inv_rg;
+        theta[3] = theta[2] - (double)x[GEAR_X_S2];
+    }
+    if (omega != NULL) {
+        omega[0] = (double)x[GEAR_X_W1] + (double)self->w1_lo;
+        omega[1] = omega[0] - (double)x[GEAR_X_V1];
+        omega[2] = m->rp_over_rg * omega[1] - (double)x[GEAR_X_VD] * m->inv_rg;
+        omega[3] = omega[2] - (double)x[GEAR_X_V2];
+    }
+}
+
+int gear_state_finite(const gear_state *self)
+{
+    int i;
+    for (i = 0; i < GEAR_NX; ++i) {
+        if (!isfinite(self->x[i])) {
+            return 0;
+        }
+    }
+    return isfinite(self->th1_lo) && isfinite(self->w1_lo);
+}

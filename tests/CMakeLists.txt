@@ -1,0 +1,48 @@
+# Check tests, run by CTest. Data: tests/data (copies of shared/reference).
+set(GEAR_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# Tests relax a few warnings that Check's macros trigger.
+set(GEAR_TEST_FLAGS ${GEARC_C_FLAGS} -Wno-conversion -Wno-double-promotion
+    -Wno-float-equal -Wno-shadow -Wno-cast-qual)
+
+function(gear_check_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_compile_options(${name} PRIVATE ${GEAR_TEST_FLAGS})
+  target_compile_definitions(${name} PRIVATE
+    GEAR_TEST_DATA="${GEAR_TEST_DATA}" _DEFAULT_SOURCE
+    GEARC_EXE="$<TARGET_FILE:gearc>"
+    GEAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} PkgConfig::CHECK m)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=300")
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+gear_check_test(test_core SOURCES test_core.c test_util.c LIBS gear_core)
+gear_check_test(test_float SOURCES test_float.c test_util.c LIBS gear_core_float)
+gear_check_test(test_cli SOURCES test_cli.c LIBS gear_host)
+
+# Long run at 3000 rpm: the same program against the double and float core.
+foreach(kind double float)
+  set(lib gear_core)
+  if(kind STREQUAL "float")
+    set(lib gear_core_float)
+  endif()
+  add_executable(longrun_${kind} longrun.c)
+  target_compile_options(longrun_${kind} PRIVATE ${GEAR_TEST_FLAGS})
+  target_link_libraries(longrun_${kind} PRIVATE ${lib} m)
+endforeach()
+gear_check_test(test_float_longrun SOURCES test_float_longrun.c LIBS gear_core)
+target_compile_definitions(test_float_longrun PRIVATE
+  LONGRUN_DOUBLE="$<TARGET_FILE:longrun_double>"
+  LONGRUN_FLOAT="$<TARGET_FILE:longrun_float>")
+add_dependencies(test_float_longrun longrun_double longrun_float)
+
+foreach(sub hil analysis offline)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()

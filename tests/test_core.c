@@ -178,6 +178,26 @@ START_TEST(auto_step_on_output_grid)
 }
 END_TEST
 
+START_TEST(auto_step_shrinks_for_light_damping)
+{
+    gear_model m;
+    double h;
+    gear_model_init(&m, &P);
+    /* MODEL_NOTES 11: the mesh mode has zeta 0.172. */
+    ck_assert_double_eq_tol(m.zeta_fast, 0.172, 0.001);
+    ck_assert_double_eq(gear_auto_step_span(&m, 1e-4, 0.05), gear_auto_step(&m, 1e-4));
+    /* A lightly damped mesh rings for many periods: a smaller step keeps
+     * the accumulated phase error at the same level (N^-1/4). */
+    P.qmb = 100.0;
+    P.qc = 0.0;
+    gear_model_init(&m, &P);
+    ck_assert(m.zeta_fast < 0.005);
+    h = gear_auto_step_span(&m, 1e-4, 0.02);
+    ck_assert(h * m.lambda_max < 0.5 * GEAR_AUTO_H_LAMBDA);
+    ck_assert(gear_auto_step_span(&m, 1e-4, 1e-3) > h);
+}
+END_TEST
+
 START_TEST(steady_start_has_no_transient)
 {
     /* Balancing load: equilibrium, the deflections must stay put. */
@@ -301,6 +321,7 @@ int main(void)
     tcase_add_test(tc, rk4_fourth_order_across_corners);
     tcase_add_test(tc, stability_guard);
     tcase_add_test(tc, auto_step_on_output_grid);
+    tcase_add_test(tc, auto_step_shrinks_for_light_damping);
     tcase_add_test(tc, steady_start_has_no_transient);
     tcase_add_test(tc, no_steady_without_stiffness);
     tcase_add_test(tc, angle_revolutions_counted_apart);

@@ -161,6 +161,8 @@ typedef struct gear_model {
     double rp_over_rg, inv_rg;      /* (ro) for rebuilding absolute angles */
     double lambda_max;              /* (ro) spectral radius of A, 1/s */
     double h_max;                   /* (ro) largest stable RK4 step, s */
+    double zeta_fast;               /* (ro) damping ratio of the fastest
+                                       mode (estimate, capped at 0.5) */
 } gear_model;
 
 /* Validate p (kept by pointer), precompute coefficients and the stability
@@ -289,9 +291,19 @@ double gear_rk4_amplification_radius(const gear_params *p, double h);
 void gear_stability_figures(const gear_params *p, double *lambda_max,
                             double *h_max);
 
+/* Damping ratio of the fastest mode, from a shifted spectral radius. */
+double gear_fast_mode_damping(const gear_params *p, double lambda_max);
+
 /* Step for accuracy: the largest h = output_dt / N (N integer >= 1) with
- * h lambda_max <= GEAR_AUTO_H_LAMBDA and h <= h_max. */
+ * h lambda_max <= GEAR_AUTO_H_LAMBDA and h <= h_max, smaller for a lightly
+ * damped fastest mode that rings for more than GEAR_AUTO_RING_REF periods
+ * (run of unknown length). */
 double gear_auto_step(const gear_model *m, double output_dt);
+
+/* The same for a run of t_span seconds (a lightly damped mode rings at most
+ * that long). */
+double gear_auto_step_span(const gear_model *m, double output_dt,
+                           double t_span);
 
 #ifdef __cplusplus
 }

@@ -45,4 +45,11 @@ typedef GEAR_TIME_TYPE gear_time;
 #define GEAR_AUTO_H_LAMBDA 0.03
 #endif
 
+/* Periods (radians of phase, |lambda| t) the fastest mode may ring before
+ * the automatic step shrinks: Table 1's mesh mode (zeta 0.172) rings for
+ * 1/zeta = 5.8. */
+#ifndef GEAR_AUTO_RING_REF
+#define GEAR_AUTO_RING_REF 6.0
+#endif
+
 #endif /* GEAR_CONFIG_H */

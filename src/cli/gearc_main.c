@@ -354,6 +354,7 @@ static int run_check(const gear_run *r)
                             (double)gear_profile_eval(&r->model.tout, 0.0, 0.0)));
     printf("  fastest mode |lambda_max| = %.6g 1/s (%.6g Hz)\n",
            r->model.lambda_max, r->model.lambda_max / (2.0 * 3.14159265358979));
+    printf("  fastest mode damping ratio (estimate) = %.4g\n", r->model.zeta_fast);
     printf("  RK4 stability limit h_max = %.6g s\n", r->model.h_max);
     printf("  step h = %.6g s (%s), %llu per output, h |lambda_max| = %.4g\n",
            r->h, r->c->dt > 0.0 ? "given" : "automatic",

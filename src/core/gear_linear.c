@@ -194,9 +194,41 @@ void gear_stability_figures(const gear_params *p, double *lambda_max,
     *h_max = lo;
 }
 
+double gear_fast_mode_damping(const gear_params *p, double lambda_max)
+{
+    /* Shift by sigma = |lambda|: the fastest pair moves to modulus
+     * |lambda| sqrt(2 - 2 zeta), the slow modes to about sigma. Valid for
+     * zeta <= 0.5; larger damping reads as 0.5. */
+    double Az[NZ * NZ], rho, zeta;
+    int i;
+    if (!(lambda_max > 0.0)) {
+        return 1.0;
+    }
+    vibration_block(p, Az);
+    for (i = 0; i < NZ; ++i) {
+        Az[i * NZ + i] += lambda_max;
+    }
+    rho = gear_spectral_radius(Az, NZ) / lambda_max;
+    zeta = 1.0 - 0.5 * rho * rho;
+    return zeta < 1e-9 ? 1e-9 : (zeta > 0.5 ? 0.5 : zeta);
+}
+
 double gear_auto_step(const gear_model *m, double output_dt)
 {
-    double n = ceil(output_dt * m->lambda_max / GEAR_AUTO_H_LAMBDA);
+    return gear_auto_step_span(m, output_dt, HUGE_VAL);
+}
+
+double gear_auto_step_span(const gear_model *m, double output_dt,
+                           double t_span)
+{
+    /* RK4's error in the fastest mode grows with the number of periods it
+     * rings: N = min(1/zeta, |lambda| t_span). Past GEAR_AUTO_RING_REF
+     * periods, shrink h |lambda| as N^(-1/4) to keep the error level. */
+    const double ring = fmin(1.0 / m->zeta_fast, m->lambda_max * t_span);
+    const double target =
+        GEAR_AUTO_H_LAMBDA *
+        (ring > GEAR_AUTO_RING_REF ? pow(GEAR_AUTO_RING_REF / ring, 0.25) : 1.0);
+    double n = ceil(output_dt * m->lambda_max / target);
     if (!(n >= 1.0)) {
         n = 1.0;
     }

@@ -24,7 +24,7 @@ static int choose_step(gear_run *r, char *msg)
     char what[400];
     double n;
     if (c->dt <= 0.0) {
-        r->h = gear_auto_step(&r->model, c->output_dt);
+        r->h = gear_auto_step_span(&r->model, c->output_dt, c->t_end);
     } else {
         if (c->dt > r->model.h_max) {
             snprintf(what, sizeof what,

@@ -34,51 +34,70 @@ static void add_rate(gear_state *s, gear_real inc)
     gear_fast_two_sum(sum, s->w1_lo + err, &s->x[GEAR_X_W1], &s->w1_lo);
 }
 
+/* Stage point y = x + c k, written out so it stays in registers. */
 static void stage_point(const gear_real *x, const gear_real *k, gear_real c,
                         gear_real *y)
 {
-    int i;
-    for (i = 0; i < GEAR_NX; ++i) {
-        y[i] = x[i] + c * k[i];
+    y[GEAR_X_TH1] = x[GEAR_X_TH1] + c * k[GEAR_X_TH1];
+    y[GEAR_X_S1] = x[GEAR_X_S1] + c * k[GEAR_X_S1];
+    y[GEAR_X_D] = x[GEAR_X_D] + c * k[GEAR_X_D];
+    y[GEAR_X_S2] = x[GEAR_X_S2] + c * k[GEAR_X_S2];
+    y[GEAR_X_W1] = x[GEAR_X_W1] + c * k[GEAR_X_W1];
+    y[GEAR_X_V1] = x[GEAR_X_V1] + c * k[GEAR_X_V1];
+    y[GEAR_X_VD] = x[GEAR_X_VD] + c * k[GEAR_X_VD];
+    y[GEAR_X_V2] = x[GEAR_X_V2] + c * k[GEAR_X_V2];
+}
+
+/* The RK4 weights: (k1 + 2 k2 + 2 k3 + k4) / 6 of component i. */
+#define GEAR_RK4_AVG(i) \
+    (SIXTH * (k1[i] + GEAR_R(2.0) * (k2[i] + k3[i]) + k4[i]))
+
+/* Torques at the start, middle and end of a step (N m); pieces of the
+ * profiles chosen at the midpoint. Constant inputs skip the evaluation. */
+static void step_torques(const gear_model *m, gear_time t, gear_real h,
+                         gear_real tin[3], gear_real tout[3])
+{
+    const gear_time t_mid = t + (gear_time)(GEAR_R(0.5) * h);
+    if (m->tin.kind == GEAR_PROFILE_CONST && m->tout.kind == GEAR_PROFILE_CONST) {
+        tin[0] = tin[1] = tin[2] = m->tin.value;
+        tout[0] = tout[1] = tout[2] = m->tout.value;
+        return;
     }
+    gear_model_torques(m, t, t_mid, &tin[0], &tout[0]);
+    gear_model_torques(m, t_mid, t_mid, &tin[1], &tout[1]);
+    gear_model_torques(m, t + (gear_time)h, t_mid, &tin[2], &tout[2]);
 }
 
 void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
                       gear_real h, gear_real h_lo)
 {
     const gear_real hh = GEAR_R(0.5) * h;
-    const gear_time t_mid = t + (gear_time)hh;
     const gear_real w1 = s->x[GEAR_X_W1];
     gear_real k1[GEAR_NX], k2[GEAR_NX], k3[GEAR_NX], k4[GEAR_NX], y[GEAR_NX];
-    gear_real tin, tout, p, e;
-    int i;
+    gear_real tin[3], tout[3], p, e;
 
-    gear_model_torques(m, t, t_mid, &tin, &tout);
-    gear_model_deriv(m, s->x, tin, tout, k1);
-    gear_model_torques(m, t_mid, t_mid, &tin, &tout);
+    step_torques(m, t, h, tin, tout);
+    gear_model_deriv(m, s->x, tin[0], tout[0], k1);
     stage_point(s->x, k1, hh, y);
-    gear_model_deriv(m, y, tin, tout, k2);
+    gear_model_deriv(m, y, tin[1], tout[1], k2);
     stage_point(s->x, k2, hh, y);
-    gear_model_deriv(m, y, tin, tout, k3);
-    gear_model_torques(m, t + (gear_time)h, t_mid, &tin, &tout);
+    gear_model_deriv(m, y, tin[1], tout[1], k3);
     stage_point(s->x, k3, h, y);
-    gear_model_deriv(m, y, tin, tout, k4);
+    gear_model_deriv(m, y, tin[2], tout[2], k4);
 
-    for (i = GEAR_X_S1; i < GEAR_NX; ++i) {
-        if (i != GEAR_X_W1) {
-            s->x[i] += h * SIXTH *
-                       (k1[i] + GEAR_R(2.0) * (k2[i] + k3[i]) + k4[i]);
-        }
-    }
+    s->x[GEAR_X_S1] += h * GEAR_RK4_AVG(GEAR_X_S1);
+    s->x[GEAR_X_D] += h * GEAR_RK4_AVG(GEAR_X_D);
+    s->x[GEAR_X_S2] += h * GEAR_RK4_AVG(GEAR_X_S2);
+    s->x[GEAR_X_V1] += h * GEAR_RK4_AVG(GEAR_X_V1);
+    s->x[GEAR_X_VD] += h * GEAR_RK4_AVG(GEAR_X_VD);
+    s->x[GEAR_X_V2] += h * GEAR_RK4_AVG(GEAR_X_V2);
     /* theta1 += h w1 + h^2/6 (a1' + a1'' + a1''') with w1 = x[4] + w1_lo:
      * the stage rates of theta1 are w1 plus the RK4 stage increments. */
     gear_two_prod(h, w1, &p, &e);
     add_angle(s, p,
               e + h * s->w1_lo + h_lo * w1 +
                   h * h * SIXTH * (k1[GEAR_X_W1] + k2[GEAR_X_W1] + k3[GEAR_X_W1]));
-    add_rate(s, h * SIXTH *
-                    (k1[GEAR_X_W1] + GEAR_R(2.0) * (k2[GEAR_X_W1] + k3[GEAR_X_W1]) +
-                     k4[GEAR_X_W1]));
+    add_rate(s, h * GEAR_RK4_AVG(GEAR_X_W1));
 }
 
 /* Earliest corner of either profile strictly after t, or -1. */

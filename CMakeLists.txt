@@ -13,6 +13,7 @@ set(CMAKE_C_FLAGS_RELEASE "-O2")
 
 option(GEARC_WERROR "Treat warnings as errors" ON)
 option(GEARC_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+option(GEARC_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 set(GEARC_WITH_SUNDIALS AUTO CACHE STRING "Build the ARKode solver: AUTO, ON or OFF")
 set(GEARC_TESTS AUTO CACHE STRING "Build the Check tests: AUTO, ON or OFF")
 
@@ -24,6 +25,9 @@ if(GEARC_WERROR)
 endif()
 # The core is held to more: no float ==, no shadowing, no casting away const.
 set(GEARC_CORE_FLAGS ${GEARC_C_FLAGS} -Wshadow -Wfloat-equal -Wcast-qual -Wundef)
+if(GEARC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(GEARC_SANITIZE)
   list(APPEND GEARC_C_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
        -fno-omit-frame-pointer)
@@ -86,6 +90,9 @@ if(NOT GEARC_TESTS STREQUAL "OFF")
   endif()
 endif()
 add_subdirectory(bench)
+if(GEARC_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 # --- install / export: find_package(gearc) and pkg-config -------------------
 include(GNUInstallDirs)

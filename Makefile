@@ -5,7 +5,7 @@ JOBS       ?= 2
 CMAKE_ARGS ?=
 PARAMS     ?= examples/table1.params
 
-.PHONY: all build run test test-unit test-asan deps bench clean help
+.PHONY: all build run test test-asan deps bench clean help fuzz fuzz-build
 
 all: build
 
@@ -45,3 +45,13 @@ clean:
 
 help:
 	@grep -E '^## ' Makefile | sed 's/^## //'
+
+## make fuzz: libFuzzer on the parsers, FUZZ_SECONDS each (default 60)
+FUZZ_SECONDS ?= 60
+BUILD_FUZZ   ?= build-fuzz
+fuzz-build:
+	CC=clang cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=Debug -DGEARC_FUZZ=ON \
+	  -DGEARC_SANITIZE=ON -DGEARC_WERROR=OFF -DGEARC_TESTS=OFF -DGEARC_WITH_SUNDIALS=OFF >/dev/null
+	cmake --build $(BUILD_FUZZ) -j $(JOBS) --target fuzz_params $$(test -f src/hil/CMakeLists.txt && echo fuzz_cmd_frame fuzz_scd)
+fuzz: fuzz-build
+	./tests/fuzz/run_fuzzers.sh $(BUILD_FUZZ) $(FUZZ_SECONDS)

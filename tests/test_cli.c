@@ -214,6 +214,25 @@ START_TEST(check_summary_help_version)
 }
 END_TEST
 
+/* Fuzz regression (tests/fuzz/corpus/params/regress_unterminated_line):
+ * a last line without '=' in a buffer with no terminating NUL was printed
+ * past its end. ASan (make test-asan) catches a relapse. */
+START_TEST(buffer_without_nul_terminator)
+{
+    static const char text[] = "Im = 0.0012\nT";
+    char *buf = malloc(sizeof text - 1);
+    char msg[GEAR_CASE_MSG];
+    gear_case c;
+    ck_assert_ptr_nonnull(buf);
+    memcpy(buf, text, sizeof text - 1);
+    ck_assert_int_ne(gear_case_load_buffer(&c, "x.params", buf, sizeof text - 1,
+                                           NULL, 0, msg), 0);
+    ck_assert_str_eq(msg, "x.params:2: expected 'key = value', got 'T'");
+    gear_case_free(&c);
+    free(buf);
+}
+END_TEST
+
 START_TEST(crlf_and_bom_accepted)
 {
     char out[1 << 14], err[4096];
@@ -241,6 +260,7 @@ int main(void)
     tcase_add_test(tc, table1_end_to_end);
     tcase_add_test(tc, check_summary_help_version);
     tcase_add_test(tc, crlf_and_bom_accepted);
+    tcase_add_test(tc, buffer_without_nul_terminator);
     suite_add_tcase(s, tc);
     sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

@@ -145,6 +145,77 @@ enum gear_x_index {
     GEAR_X_V2 = 7   /* w3 - w4, rad/s */
 };
 
+/* ------------------------------------------------------- nonlinear mesh */
+
+/* Mesh features beyond the paper's constant k_mb, installed with
+ * gear_model_set_mesh(); a zeroed struct is the paper's linear mesh.
+ *
+ * Phase: the pinion angle theta2 = theta1 - s1 (taken within one
+ * revolution, exact in the relative state) sets the mesh phase
+ * phi = z_p theta2; pinion tooth j (0 .. z_p - 1) enters contact at
+ * theta2 = 2 pi j / z_p and stays in contact for eps mesh periods.
+ *
+ * Force: with the static transmission error e(phi) and the preload
+ * deflection d0 = fc / k_mb, the total elastic deflection is
+ * delta = d - e + d0, and the total contact force (preload included,
+ * MODEL_NOTES 15) is Kahraman & Singh's piecewise-linear clearance of total
+ * width b on the line of action:
+ *   F = k(phi) g(delta) + q_mb d',  g = delta           delta >= 0  (drive flank)
+ *                                     = 0               -b < delta < 0 (dead zone)
+ *                                     = delta + b       delta <= -b (back flank)
+ * The mesh force of eqs. (2)-(3), and of gear_model_mesh_force(), is F - fc,
+ * so that the paper's preload terms stay as printed; with none of the
+ * features it is k_mb d + q_mb d' exactly (the same code path, bit for bit).
+ * Damping acts on d' (not d' - e'). In the dead zone it is kept by default
+ * (Kahraman & Singh's linear viscous damping, the oil film: F = q_mb d');
+ * damping_contact_only = 1 removes it there (F = 0, a force jump at each
+ * contact change). */
+typedef struct gear_mesh {
+    double backlash_m;        /* b, total clearance, m, >= 0; 0: none */
+    int damping_contact_only; /* 0: q_mb d' also in the dead zone; 1: not */
+    int z_p;                  /* pinion teeth, >= 1, needed by the phase
+                                 features below; 0 when unknown */
+    double contact_ratio;     /* eps in [1, 2); 0 reads as 1 */
+    double k_single, k_double; /* square-wave stiffness: one / two tooth
+                                 pairs in contact (two for the first eps - 1
+                                 of each mesh period), N/m, > 0; both 0: off */
+    int n_kfourier;           /* Fourier stiffness, harmonics 1..n:
+                                 k = k_mb (1 + sum a_n cos n phi + b_n sin n phi) */
+    double k_cos[GEAR_MESH_MAX_HARMONICS]; /* a_n, relative to k_mb */
+    double k_sin[GEAR_MESH_MAX_HARMONICS]; /* b_n */
+    int n_ste;                /* transmission error, harmonics 1..n of the
+                                 mesh frequency: e = sum c_n cos n phi + s_n sin n phi */
+    double ste_cos[GEAR_MESH_MAX_HARMONICS]; /* c_n, m */
+    double ste_sin[GEAR_MESH_MAX_HARMONICS]; /* s_n, m */
+    int crack_tooth;          /* cracked pinion tooth, 0 .. z_p - 1 */
+    double crack_depth;       /* stiffness lost while that tooth is in
+                                 contact (eps mesh periods per revolution),
+                                 fraction in [0, 1); 0: no crack */
+} gear_mesh;
+
+/* Pieces of the mesh force (bits): where its formula changes. */
+#define GEAR_PIECE_DOUBLE 1 /* square wave: two tooth pairs in contact */
+#define GEAR_PIECE_CRACK 2  /* the cracked tooth is in contact */
+#define GEAR_PIECE_DEAD 4   /* inside the clearance */
+#define GEAR_PIECE_BACK 8   /* contact on the back flank */
+
+/* The mesh as step coefficients (all (ro); gear_model_set_mesh). */
+typedef struct gear_mesh_coef {
+    int on;      /* 0: the linear mesh, bit for bit */
+    int events;  /* RK4 splits its steps at located piece changes */
+    int piece;   /* -1: pieces from the state; >= 0: forced (substeps) */
+    int backlash, damp_contact, square, crack, phase, n_kf, n_ste;
+    gear_real b, d0, fc, kmb;          /* m, m, N, N/m */
+    gear_real k_single, k_double;      /* N/m */
+    gear_real zp_over_2pi, period;     /* z_p / (2 pi), 2 pi / z_p */
+    gear_real eps1;                    /* eps - 1, in mesh periods */
+    gear_real crack_start, crack_width, crack_keep; /* rad, rad, 1 - depth */
+    gear_real gap_nudge;               /* rad: the piece beyond a boundary */
+    gear_real kf_cos[GEAR_MESH_MAX_HARMONICS], kf_sin[GEAR_MESH_MAX_HARMONICS];
+    gear_real ste_cos[GEAR_MESH_MAX_HARMONICS], ste_sin[GEAR_MESH_MAX_HARMONICS];
+    long splits;                       /* unused by the core; for drivers */
+} gear_mesh_coef;
+
 /* The model: parameters turned into step coefficients, plus its inputs.
  * Initialise with gear_model_init; all fields (ro) except through the
  * setters below. */
@@ -163,11 +234,27 @@ typedef struct gear_model {
     double h_max;                   /* (ro) largest stable RK4 step, s */
     double zeta_fast;               /* (ro) damping ratio of the fastest
                                        mode (estimate, capped at 0.5) */
+    gear_mesh_coef mesh;            /* (ro) gear_model_set_mesh; linear
+                                       after gear_model_init */
 } gear_model;
 
 /* Validate p (kept by pointer), precompute coefficients and the stability
  * limit; both torque profiles start as constant 0. Cost: a few 1e5 double flops (done once). */
 int gear_model_init(gear_model *self, const gear_params *p);
+
+/* Install the nonlinear mesh (validated, copied; call after
+ * gear_model_init). The stability figures (lambda_max, h_max, zeta_fast)
+ * are recomputed for the peak mesh stiffness. GEAR_OK, GEAR_ERR_NULL,
+ * GEAR_ERR_NONFINITE, or GEAR_ERR_RANGE (a value outside the documented
+ * range, a phase feature without z_p, square wave and Fourier both given,
+ * a clearance with k_mb = 0). A zeroed mesh restores the linear model. */
+int gear_model_set_mesh(gear_model *self, const gear_mesh *mesh);
+
+/* Piece (GEAR_PIECE_* bits) of the mesh force at state y. */
+int gear_mesh_piece(const gear_model *self, const gear_real *y);
+
+/* Mesh stiffness k(phi) at state y (crack included), N/m. */
+gear_real gear_mesh_stiffness(const gear_model *self, const gear_real *y);
 
 /* Install torque profiles (validated; PWL arrays must outlive the model). */
 int gear_model_set_profiles(gear_model *self, const gear_profile *tin,
@@ -191,7 +278,8 @@ void gear_model_deriv(const gear_model *self, const gear_real *y,
  * torques from the model's profiles at t. Returns 0. */
 int gear_rhs(gear_time t, const gear_real *y, gear_real *ydot, void *user_data);
 
-/* Mesh force k_mb d + q_mb d' (N) and deflection (m) of a state. */
+/* Mesh force k_mb d + q_mb d' (N) of a state; with the nonlinear mesh
+ * F - fc (see gear_mesh). */
 gear_real gear_model_mesh_force(const gear_model *self, const gear_real *y);
 
 /* Rigid-body acceleration of the input shaft for constant torques,

@@ -52,4 +52,13 @@ typedef GEAR_TIME_TYPE gear_time;
 #define GEAR_AUTO_RING_REF 6.0
 #endif
 
+/* Harmonics of the Fourier mesh stiffness and of the transmission error
+ * (gear_mesh arrays). */
+#ifndef GEAR_MESH_MAX_HARMONICS
+#define GEAR_MESH_MAX_HARMONICS 8
+#endif
+#if GEAR_MESH_MAX_HARMONICS < 1 || GEAR_MESH_MAX_HARMONICS > 64
+#error "GEAR_MESH_MAX_HARMONICS must lie in [1, 64]"
+#endif
+
 #endif /* GEAR_CONFIG_H */

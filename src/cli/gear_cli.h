@@ -29,8 +29,8 @@ typedef struct gear_cli {
     int summary;
     const char *set[GEAR_CASE_MAXSET];
     size_t n_set;
-    char *owned[GEAR_CASE_MAXSET]; /* strings built for alias options */
-    size_t n_owned;
+    char alias[GEAR_CASE_MAXSET][512]; /* "key=value" of --dt and the like */
+    size_t n_alias;
     /* options of the other modes, kept raw: name and value */
     const char *extra_name[GEAR_CLI_MAXEXTRA];
     const char *extra_value[GEAR_CLI_MAXEXTRA];

@@ -4,6 +4,9 @@
 #include <string.h>
 
 #include "gear_cli.h"
+#ifdef GEARC_HAVE_SUNDIALS
+#include "gear_arkode.h"
+#endif
 
 typedef struct mode_entry {
     const char *option;
@@ -82,6 +85,11 @@ static const solver_entry solvers[] = {
     {"rk4", gear_solve_rk4, NULL},
     {"rk4-stagewise", gear_solve_rk4, NULL},
     {"exact", NULL, "the exact stepper is not built yet"},
+#ifdef GEARC_HAVE_SUNDIALS
+    {"arkode", gear_solve_arkode, NULL},
+    {"arkode-implicit", gear_solve_arkode_implicit, NULL},
+    {"arkode-rk4", gear_solve_arkode_rk4, NULL},
+#else
     {"arkode", NULL,
      "this gearc was built without SUNDIALS: install libsundials-dev "
      "(apt-get install libsundials-dev) and rebuild"},
@@ -91,6 +99,7 @@ static const solver_entry solvers[] = {
     {"arkode-rk4", NULL,
      "this gearc was built without SUNDIALS: install libsundials-dev "
      "(apt-get install libsundials-dev) and rebuild"},
+#endif
 };
 
 gear_solver_fn gear_cli_solver(const char *name, char *msg)
@@ -130,9 +139,5 @@ int gear_cli_run_mode(const gear_cli *o, gear_run *r)
 
 void gear_cli_free(gear_cli *o)
 {
-    size_t i;
-    for (i = 0; i < o->n_owned; ++i) {
-        free(o->owned[i]);
-    }
-    o->n_owned = 0;
+    o->n_alias = 0;
 }

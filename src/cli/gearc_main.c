@@ -152,8 +152,6 @@ static int parse_args(int argc, char **argv, gear_cli *o)
         } else if (strcmp(a, "--summary") == 0) {
             o->summary = 1;
         } else if (key != NULL || strcmp(a, "--set") == 0) {
-            char *kv;
-            size_t len;
             if (!need_value(argc, argv, i) || o->n_set >= GEAR_CASE_MAXSET) {
                 return -1;
             }
@@ -162,14 +160,12 @@ static int parse_args(int argc, char **argv, gear_cli *o)
                 o->set[o->n_set++] = argv[i];
                 continue;
             }
-            len = strlen(key) + strlen(argv[i]) + 2;
-            kv = malloc(len);
-            if (kv == NULL) {
+            if (snprintf(o->alias[o->n_alias], sizeof o->alias[0], "%s=%s", key,
+                         argv[i]) >= (int)sizeof o->alias[0]) {
+                fprintf(stderr, "gearc: value of %s too long\n", a);
                 return -1;
             }
-            snprintf(kv, len, "%s=%s", key, argv[i]);
-            o->owned[o->n_owned++] = kv;
-            o->set[o->n_set++] = kv;
+            o->set[o->n_set++] = o->alias[o->n_alias++];
         } else if (strcmp(a, "-o") == 0) {
             if (!need_value(argc, argv, i)) {
                 return -1;
@@ -334,6 +330,7 @@ static int run_check(const gear_run *r)
         printf("  %-10s = %-22.17g (%s)\n", keys[i], vals[i],
                gear_case_origin(r->c, keys[i], at, sizeof at));
     }
+    gear_case_print_inputs(r->c, stdout);
     printf("  %-10s = %s\n", "Tin", r->c->tin.desc);
     printf("  %-10s = %s\n", "Tout", r->c->tout.desc);
     printf("  t_end = %.17g s, output_dt = %.17g s (%s), rows = %llu\n",

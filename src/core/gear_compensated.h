@@ -48,4 +48,34 @@ static inline void gear_two_prod(gear_real a, gear_real b, gear_real *p,
     *p = prod;
 }
 
+/* theta1 += inc_hi + inc_lo, kept as rev 2pi + x[0] + th1_lo (gear_state). */
+static inline void gear_add_angle(gear_state *s, gear_real inc_hi,
+                                  gear_real inc_lo)
+{
+    gear_real sum, err;
+    gear_two_sum(s->x[GEAR_X_TH1], inc_hi, &sum, &err);
+    gear_fast_two_sum(sum, s->th1_lo + err + inc_lo, &s->x[GEAR_X_TH1],
+                      &s->th1_lo);
+    while (s->x[GEAR_X_TH1] >= GEAR_TWO_PI_HI) {
+        gear_two_sum(s->x[GEAR_X_TH1], -GEAR_TWO_PI_HI, &sum, &err);
+        gear_fast_two_sum(sum, s->th1_lo + err - GEAR_TWO_PI_LO,
+                          &s->x[GEAR_X_TH1], &s->th1_lo);
+        ++s->rev;
+    }
+    while (s->x[GEAR_X_TH1] < GEAR_R(0.0)) {
+        gear_two_sum(s->x[GEAR_X_TH1], GEAR_TWO_PI_HI, &sum, &err);
+        gear_fast_two_sum(sum, s->th1_lo + err + GEAR_TWO_PI_LO,
+                          &s->x[GEAR_X_TH1], &s->th1_lo);
+        --s->rev;
+    }
+}
+
+/* w1 += inc, kept as x[4] + w1_lo (gear_state). */
+static inline void gear_add_rate(gear_state *s, gear_real inc)
+{
+    gear_real sum, err;
+    gear_two_sum(s->x[GEAR_X_W1], inc, &sum, &err);
+    gear_fast_two_sum(sum, s->w1_lo + err, &s->x[GEAR_X_W1], &s->w1_lo);
+}
+
 #endif /* GEAR_COMPENSATED_H */

@@ -5,35 +5,6 @@
 
 static const gear_real SIXTH = GEAR_R(0.16666666666666666667);
 
-/* theta1 += inc_hi + inc_lo, kept as rev 2pi + x[0] + th1_lo. */
-static void add_angle(gear_state *s, gear_real inc_hi, gear_real inc_lo)
-{
-    gear_real sum, err;
-    gear_two_sum(s->x[GEAR_X_TH1], inc_hi, &sum, &err);
-    gear_fast_two_sum(sum, s->th1_lo + err + inc_lo, &s->x[GEAR_X_TH1],
-                      &s->th1_lo);
-    while (s->x[GEAR_X_TH1] >= GEAR_TWO_PI_HI) {
-        gear_two_sum(s->x[GEAR_X_TH1], -GEAR_TWO_PI_HI, &sum, &err);
-        gear_fast_two_sum(sum, s->th1_lo + err - GEAR_TWO_PI_LO,
-                          &s->x[GEAR_X_TH1], &s->th1_lo);
-        ++s->rev;
-    }
-    while (s->x[GEAR_X_TH1] < GEAR_R(0.0)) {
-        gear_two_sum(s->x[GEAR_X_TH1], GEAR_TWO_PI_HI, &sum, &err);
-        gear_fast_two_sum(sum, s->th1_lo + err + GEAR_TWO_PI_LO,
-                          &s->x[GEAR_X_TH1], &s->th1_lo);
-        --s->rev;
-    }
-}
-
-/* w1 += inc, kept as x[4] + w1_lo. */
-static void add_rate(gear_state *s, gear_real inc)
-{
-    gear_real sum, err;
-    gear_two_sum(s->x[GEAR_X_W1], inc, &sum, &err);
-    gear_fast_two_sum(sum, s->w1_lo + err, &s->x[GEAR_X_W1], &s->w1_lo);
-}
-
 /* Stage point y = x + c k, written out so it stays in registers. */
 static void stage_point(const gear_real *x, const gear_real *k, gear_real c,
                         gear_real *y)
@@ -94,10 +65,10 @@ void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
     /* theta1 += h w1 + h^2/6 (a1' + a1'' + a1''') with w1 = x[4] + w1_lo:
      * the stage rates of theta1 are w1 plus the RK4 stage increments. */
     gear_two_prod(h, w1, &p, &e);
-    add_angle(s, p,
+    gear_add_angle(s, p,
               e + h * s->w1_lo + h_lo * w1 +
                   h * h * SIXTH * (k1[GEAR_X_W1] + k2[GEAR_X_W1] + k3[GEAR_X_W1]));
-    add_rate(s, h * GEAR_RK4_AVG(GEAR_X_W1));
+    gear_add_rate(s, h * GEAR_RK4_AVG(GEAR_X_W1));
 }
 
 /* Earliest corner of either profile strictly after t, or -1. */

@@ -39,7 +39,7 @@ static int name_char(char c)
            c == '_' || c == '-' || c == '.' || c == ':' || c == '@';
 }
 
-#define MAX_TOKENS 12
+#define MAX_TOKENS 16
 
 /* Split the inside of a message into whitespace-separated tokens. */
 static int tokenize(const char *s, size_t n, const char *tok[], size_t tlen[])

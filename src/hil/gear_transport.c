@@ -27,7 +27,7 @@ int gear_transport_open(gear_transport **out, const char *spec, char *err,
         if (*iface == '\0' || strlen(iface) > 15u) {
             snprintf(err, errlen, "--can %s: socketcan needs an interface name of 1-15 "
                      "characters, e.g. socketcan:vcan0", spec);
-            return -1;
+            return -2;
         }
         return gear_transport_socketcan_open(out, iface, err, errlen);
     }
@@ -43,7 +43,7 @@ int gear_transport_open(gear_transport **out, const char *spec, char *err,
             size_t n = (size_t)(colon - rest);
             if (n >= sizeof host) {
                 snprintf(err, errlen, "--can %s: host name too long", spec);
-                return -1;
+                return -2;
             }
             memcpy(host, rest, n);
             host[n] = '\0';
@@ -56,13 +56,13 @@ int gear_transport_open(gear_transport **out, const char *spec, char *err,
         if (parse_port(colon + 1, &port) != 0) {
             snprintf(err, errlen, "--can %s: expected socketcand:HOST:PORT with PORT in "
                      "0..65535 (0 = any free port), e.g. socketcand:127.0.0.1:29536", spec);
-            return -1;
+            return -2;
         }
         return gear_transport_socketcand_open(out, host, port, err, errlen);
     }
     snprintf(err, errlen, "--can %s: unknown transport; use socketcan:IFACE or "
              "socketcand:HOST:PORT", spec);
-    return -1;
+    return -2;
 }
 
 void gear_transport_close(gear_transport *t)

@@ -53,6 +53,9 @@ typedef struct gear_transport_ops {
     /* descriptors to wait on (POLLIN, and POLLOUT while output is queued);
      * returns how many were filled (<= max) */
     int (*pollfds)(gear_transport *t, struct pollfd *fds, int max);
+    /* frames that send() would queue now without dropping (lockstep waits
+     * for room for a whole tick); large when there is no peer */
+    unsigned (*tx_room)(gear_transport *t);
     void (*close)(gear_transport *t);
 } gear_transport_ops;
 
@@ -70,8 +73,9 @@ struct gear_transport {
     void *impl;
 };
 
-/* Open a transport from its spec. 0, or -1 with a one-line message in err
- * (e.g. the port is in use, no such CAN interface, no kernel CAN support). */
+/* Open a transport from its spec. 0; -2 for a malformed spec (usage
+ * error); -1 when it cannot open (the port is in use, no such CAN
+ * interface, no kernel CAN support). A one-line message goes to err. */
 int gear_transport_open(gear_transport **out, const char *spec, char *err,
                         size_t errlen);
 
@@ -97,6 +101,10 @@ static inline int gear_transport_flush(gear_transport *t)
 static inline int gear_transport_pollfds(gear_transport *t, struct pollfd *fds, int max)
 {
     return t->ops->pollfds(t, fds, max);
+}
+static inline unsigned gear_transport_tx_room(gear_transport *t)
+{
+    return t->ops->tx_room(t);
 }
 /* Closes and frees; t may be NULL. */
 void gear_transport_close(gear_transport *t);

@@ -109,6 +109,12 @@ static int sc_pollfds(gear_transport *t, struct pollfd *fds, int max)
     return 1;
 }
 
+static unsigned sc_tx_room(gear_transport *t)
+{
+    (void)t;
+    return 1u << 20; /* the kernel queues; ENOBUFS is counted as a drop */
+}
+
 static void sc_close(gear_transport *t)
 {
     sc_impl *s = t->impl;
@@ -120,7 +126,7 @@ static void sc_close(gear_transport *t)
 }
 
 static const gear_transport_ops sc_ops = {sc_recv, sc_send, sc_flush, sc_pollfds,
-                                          sc_close};
+                                          sc_tx_room, sc_close};
 
 int gear_transport_socketcan_open(gear_transport **out, const char *iface,
                                   char *err, size_t errlen)

@@ -5,6 +5,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "gear_case.h"
+#include "gear_derive.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -23,7 +24,10 @@
 const char *const gear_case_keys[] = {
     "Im", "Ip", "Ig", "IL", "kc", "qc", "kmb", "qmb", "rp", "rg", "fc",
     "Tin", "Tout", "Tin_profile", "Tout_profile", "t_end", "dt", "output_dt",
-    "omega0", "theta0", "start", "solver", "rtol", "atol", NULL};
+    "omega0", "theta0", "start", "solver", "rtol", "atol",
+    /* geometry and material: derived parameters, eqs. (5)-(10) */
+    "rho", "E", "nu", "G", "r_shaft", "L_shaft", "face_width", "kp", "kg",
+    "qmb_factor", NULL};
 
 static const char *const solver_names[] = {
     "rk4", "rk4-stagewise", "exact", "arkode", "arkode-implicit", "arkode-rk4",
@@ -127,6 +131,11 @@ static gear_entry *find_entry(const gear_case *c, const char *key)
     return NULL;
 }
 
+static int has(const gear_case *c, const char *key)
+{
+    return find_entry(c, key) != NULL;
+}
+
 static int add_entry(gear_case *c, const char *key, size_t klen,
                      const char *val, size_t vlen, const gear_origin *at)
 {
@@ -192,7 +201,8 @@ static int parse_line(gear_case *c, const char *s, const char *end,
     }
     eq = memchr(s, '=', (size_t)(end - s));
     if (eq == NULL) {
-        return fail(msg, at, NULL, "expected 'key = value', got '%.40s'", s);
+        return fail(msg, at, NULL, "expected 'key = value', got '%.*s'",
+                    (int)(end - s > 40 ? 40 : end - s), s);
     }
     k_end = eq;
     v = eq + 1;
@@ -697,11 +707,13 @@ static int parse_profile(gear_torque *q, const gear_entry *e, const char *base,
     } else if (strcmp(tl.tok[0], "const") == 0 && tl.n == 2) {
         double v;
         const char *why;
-        rc = parse_number(tl.tok[1], &v, &why) == 0
-                 ? 0
-                 : fail(msg, &e->at, e->key, "const: %s", why);
-        gear_profile_const(&q->prof, (gear_real)v);
-        snprintf(q->desc, sizeof q->desc, "const %.17g", v);
+        if (parse_number(tl.tok[1], &v, &why) == 0) {
+            gear_profile_const(&q->prof, (gear_real)v);
+            snprintf(q->desc, sizeof q->desc, "const %.17g", v);
+            rc = 0;
+        } else {
+            rc = fail(msg, &e->at, e->key, "const: %s", why);
+        }
     } else {
         rc = fail(msg, &e->at, e->key,
                   "unknown profile '%.20s' (expected pwl, sine, file or const)",
@@ -715,6 +727,9 @@ static int parse_profile(gear_torque *q, const gear_entry *e, const char *base,
 
 typedef enum range_kind { POSITIVE, NONNEG, ANY } range_kind;
 
+/* required: 1 yes, 0 no, DERIVABLE unless derivable() finds its inputs */
+#define DERIVABLE 2
+
 typedef struct num_key {
     const char *key;
     size_t offset; /* into gear_case */
@@ -725,14 +740,14 @@ typedef struct num_key {
 #define CASE_FIELD(f) offsetof(gear_case, f)
 
 static const num_key num_keys[] = {
-    {"Im", CASE_FIELD(p.Im), POSITIVE, 1},
-    {"Ip", CASE_FIELD(p.Ip), POSITIVE, 1},
-    {"Ig", CASE_FIELD(p.Ig), POSITIVE, 1},
-    {"IL", CASE_FIELD(p.IL), POSITIVE, 1},
-    {"kc", CASE_FIELD(p.kc), NONNEG, 1},
+    {"Im", CASE_FIELD(p.Im), POSITIVE, DERIVABLE},
+    {"Ip", CASE_FIELD(p.Ip), POSITIVE, DERIVABLE},
+    {"Ig", CASE_FIELD(p.Ig), POSITIVE, DERIVABLE},
+    {"IL", CASE_FIELD(p.IL), POSITIVE, DERIVABLE},
+    {"kc", CASE_FIELD(p.kc), NONNEG, DERIVABLE},
     {"qc", CASE_FIELD(p.qc), NONNEG, 1},
-    {"kmb", CASE_FIELD(p.kmb), NONNEG, 1},
-    {"qmb", CASE_FIELD(p.qmb), NONNEG, 1},
+    {"kmb", CASE_FIELD(p.kmb), NONNEG, DERIVABLE},
+    {"qmb", CASE_FIELD(p.qmb), NONNEG, DERIVABLE},
     {"rp", CASE_FIELD(p.rp), POSITIVE, 1},
     {"rg", CASE_FIELD(p.rg), POSITIVE, 1},
     {"fc", CASE_FIELD(p.fc), ANY, 0},
@@ -743,7 +758,45 @@ static const num_key num_keys[] = {
     {"theta0", CASE_FIELD(theta0), ANY, 0},
     {"rtol", CASE_FIELD(rtol), POSITIVE, 0},
     {"atol", CASE_FIELD(atol), POSITIVE, 0},
+    {"rho", CASE_FIELD(geo.rho), POSITIVE, 0},
+    {"E", CASE_FIELD(geo.E), POSITIVE, 0},
+    {"nu", CASE_FIELD(geo.nu), ANY, 0},
+    {"G", CASE_FIELD(geo.G), POSITIVE, 0},
+    {"r_shaft", CASE_FIELD(geo.r_shaft), POSITIVE, 0},
+    {"L_shaft", CASE_FIELD(geo.L_shaft), POSITIVE, 0},
+    {"face_width", CASE_FIELD(geo.face_width), POSITIVE, 0},
+    {"kp", CASE_FIELD(geo.kp), POSITIVE, 0},
+    {"kg", CASE_FIELD(geo.kg), POSITIVE, 0},
+    {"qmb_factor", CASE_FIELD(geo.qmb_factor), NONNEG, 0},
 };
+
+/* The inputs a derivable key needs (eqs. 5-10), as a hint; NULL when the
+ * file gives them. */
+static const char *derivable(const gear_case *c, const char *key)
+{
+    const int shaft = has(c, "r_shaft") && has(c, "L_shaft");
+    const int hertz = has(c, "E") && has(c, "nu") && has(c, "face_width");
+    if (strcmp(key, "Im") == 0 || strcmp(key, "IL") == 0) {
+        return has(c, "rho") && shaft ? NULL
+                                      : "or rho, r_shaft, L_shaft for eq. 5";
+    }
+    if (strcmp(key, "Ip") == 0 || strcmp(key, "Ig") == 0) {
+        return has(c, "rho") && has(c, "face_width")
+                   ? NULL
+                   : "or rho, face_width for eq. 5";
+    }
+    if (strcmp(key, "kc") == 0) {
+        return shaft && (has(c, "G") || (has(c, "E") && has(c, "nu")))
+                   ? NULL
+                   : "or r_shaft, L_shaft and G (or E, nu) for eq. 6";
+    }
+    if (strcmp(key, "kmb") == 0) {
+        return hertz || has(c, "kp") || has(c, "kg")
+                   ? NULL
+                   : "or E, nu, face_width for eq. 8, or kp, kg for eq. 9";
+    }
+    return NULL; /* qmb: eq. 10 from the others */
+}
 
 static int missing(const gear_case *c, int n_lines, const char *key, char *msg)
 {
@@ -760,7 +813,13 @@ static int read_numbers(gear_case *c, int n_lines, char *msg)
         const gear_entry *e = find_entry(c, k->key);
         double v;
         if (e == NULL) {
-            if (k->required) {
+            if (k->required == DERIVABLE && derivable(c, k->key) != NULL) {
+                gear_origin at;
+                set_origin(&at, c->path, n_lines > 0 ? n_lines : 1);
+                return fail(msg, &at, k->key, "missing required key (%s)",
+                            derivable(c, k->key));
+            }
+            if (k->required == 1) {
                 return missing(c, n_lines, k->key, msg);
             }
             continue;
@@ -840,10 +899,96 @@ static int read_words(gear_case *c, char *msg)
     return 0;
 }
 
+/* Record how a value was derived (for --check). */
+static void note(gear_case *c, const char *key, const char *fmt, ...)
+{
+    gear_derived *d;
+    va_list ap;
+    if (c->n_derived >= GEAR_CASE_MAXDERIVED) {
+        return;
+    }
+    d = &c->derived[c->n_derived++];
+    snprintf(d->key, sizeof d->key, "%s", key);
+    va_start(ap, fmt);
+    vsnprintf(d->how, sizeof d->how, fmt, ap);
+    va_end(ap);
+}
+
+/* Lumped values the file leaves out, from geometry and material
+ * (eqs. 5-10); read_numbers has checked that the inputs are there. */
+static int derive(gear_case *c, char *msg)
+{
+    gear_geometry *g = &c->geo;
+    gear_params *p = &c->p;
+    const gear_entry *e = find_entry(c, "nu");
+    if (e != NULL && !(g->nu > -1.0 && g->nu < 0.5)) {
+        return fail(msg, &e->at, e->key,
+                    "out of range: must lie in (-1, 0.5), got %.17g", g->nu);
+    }
+    if (!has(c, "G") && has(c, "E") && has(c, "nu")) {
+        g->G = gear_derive_shear_modulus(g->E, g->nu);
+        note(c, "G", "eq. 7: E / (2 (1 + nu))");
+    }
+    if (!has(c, "Im")) {
+        p->Im = gear_derive_inertia(g->rho, g->L_shaft, g->r_shaft);
+        note(c, "Im", "eq. 5: pi L_shaft rho r_shaft^4 / 2");
+    }
+    if (!has(c, "IL")) {
+        p->IL = gear_derive_inertia(g->rho, g->L_shaft, g->r_shaft);
+        note(c, "IL", "eq. 5: pi L_shaft rho r_shaft^4 / 2");
+    }
+    if (!has(c, "Ip")) {
+        p->Ip = gear_derive_inertia(g->rho, g->face_width, p->rp);
+        note(c, "Ip", "eq. 5: pi face_width rho rp^4 / 2");
+    }
+    if (!has(c, "Ig")) {
+        p->Ig = gear_derive_inertia(g->rho, g->face_width, p->rg);
+        note(c, "Ig", "eq. 5: pi face_width rho rg^4 / 2");
+    }
+    if (!has(c, "kc")) {
+        p->kc = gear_derive_shaft_stiffness(g->G, g->r_shaft, g->L_shaft);
+        note(c, "kc", "eq. 6: pi G r_shaft^4 / (2 L_shaft)");
+    }
+    if (!has(c, "kmb")) {
+        /* eq. 8 alone, or eq. 9: every stiffness given, in series */
+        double k[3];
+        size_t n = 0;
+        char how[96] = "";
+        if (has(c, "E") && has(c, "nu") && has(c, "face_width")) {
+            k[n++] = gear_derive_hertz_stiffness(g->E, g->nu, g->face_width);
+            snprintf(how, sizeof how, "k_hertz (eq. 8)");
+        }
+        if (has(c, "kp")) {
+            k[n++] = g->kp;
+            strcat(how, n > 1 ? ", kp" : "kp");
+        }
+        if (has(c, "kg")) {
+            k[n++] = g->kg;
+            strcat(how, n > 1 ? ", kg" : "kg");
+        }
+        p->kmb = gear_derive_series(k, n);
+        if (n == 1 && !has(c, "kp") && !has(c, "kg")) {
+            note(c, "kmb", "eq. 8: pi E face_width / (4 (1 - nu))");
+        } else {
+            note(c, "kmb", "eq. 9: %s in series", how);
+        }
+    }
+    if (!has(c, "qmb")) {
+        p->qmb = gear_derive_mesh_damping(g->qmb_factor, p->kmb, p->rp, p->rg,
+                                          p->Ip, p->Ig);
+        note(c, "qmb", "eq. 10: %g sqrt(kmb / (rp^2/Ip + rg^2/Ig))",
+             g->qmb_factor);
+    }
+    return 0;
+}
+
 /* Cross-key checks and derived values. */
 static int finish(gear_case *c, char *msg)
 {
     const gear_entry *e;
+    if (derive(c, msg) != 0) {
+        return -1;
+    }
     if (find_entry(c, "fc") == NULL) {
         /* f_c = T_in / r_p, the static mesh force (MODEL_NOTES 7). */
         if (c->tin.prof.kind != GEAR_PROFILE_CONST) {
@@ -854,6 +999,7 @@ static int finish(gear_case *c, char *msg)
                         "for a constant Tin)");
         }
         c->p.fc = (double)c->tin.prof.value / c->p.rp;
+        note(c, "fc", "Tin / rp");
     }
     e = find_entry(c, "output_dt");
     if (c->output_dt > c->t_end) {
@@ -876,22 +1022,35 @@ static int finish(gear_case *c, char *msg)
 int gear_case_load(gear_case *c, const char *path, const char *const *set,
                    size_t n_set, char *msg)
 {
-    size_t len, i;
-    int n_lines = 0;
+    size_t len;
     char *buf;
+    int rc;
     memset(c, 0, sizeof *c);
     c->path = path;
-    c->output_dt = 1e-4;
     msg[0] = '\0';
     buf = read_file(path, &len, msg);
     if (buf == NULL) {
         return -1;
     }
+    rc = gear_case_load_buffer(c, path, buf, len, set, n_set, msg);
+    free(buf);
+    return rc;
+}
+
+int gear_case_load_buffer(gear_case *c, const char *path, const char *buf,
+                          size_t len, const char *const *set, size_t n_set,
+                          char *msg)
+{
+    size_t i;
+    int n_lines = 0;
+    memset(c, 0, sizeof *c);
+    c->path = path;
+    c->output_dt = 1e-4;
+    c->geo.qmb_factor = 0.2;
+    msg[0] = '\0';
     if (for_each_line(path, buf, len, entry_line, c, &n_lines, msg) != 0) {
-        free(buf);
         return -1;
     }
-    free(buf);
     if (c->n_entries == 0) {
         gear_origin at;
         set_origin(&at, path, n_lines > 0 ? n_lines : 1);
@@ -928,6 +1087,13 @@ const char *gear_case_origin(const gear_case *c, const char *key, char *buf,
                              size_t len)
 {
     const gear_entry *e = find_entry(c, key);
+    size_t i;
+    for (i = 0; e == NULL && i < c->n_derived; ++i) {
+        if (strcmp(c->derived[i].key, key) == 0) {
+            snprintf(buf, len, "derived: %s", c->derived[i].how);
+            return buf;
+        }
+    }
     if (e == NULL) {
         snprintf(buf, len, (strcmp(key, "fc") == 0) ? "derived: Tin/rp"
                                                     : "default");
@@ -937,4 +1103,24 @@ const char *gear_case_origin(const gear_case *c, const char *key, char *buf,
         snprintf(buf, len, "--set");
     }
     return buf;
+}
+
+void gear_case_print_inputs(const gear_case *c, FILE *f)
+{
+    static const char *const keys[] = {"rho", "E", "nu", "G", "r_shaft",
+                                       "L_shaft", "face_width", "kp", "kg",
+                                       "qmb_factor"};
+    const double vals[] = {c->geo.rho, c->geo.E, c->geo.nu, c->geo.G,
+                           c->geo.r_shaft, c->geo.L_shaft, c->geo.face_width,
+                           c->geo.kp, c->geo.kg, c->geo.qmb_factor};
+    char at[300];
+    size_t i;
+    for (i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
+        gear_case_origin(c, keys[i], at, sizeof at);
+        if (strcmp(at, "default") == 0 &&
+            !(strcmp(keys[i], "qmb_factor") == 0 && !has(c, "qmb"))) {
+            continue; /* not given and not used */
+        }
+        fprintf(f, "  %-10s = %-22.17g (%s)\n", keys[i], vals[i], at);
+    }
 }

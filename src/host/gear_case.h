@@ -7,6 +7,7 @@
 #define GEAR_CASE_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "gear/gear.h"
 
@@ -36,8 +37,30 @@ typedef struct gear_entry {
     gear_origin at;
 } gear_entry;
 
+/* Geometry and material for the derived parameters (eqs. 5-10, see
+ * gear_derive.h); a field counts only when its key is given. */
+typedef struct gear_geometry {
+    double rho;        /* density, kg/m^3, > 0 */
+    double E;          /* Young's modulus, Pa, > 0 */
+    double nu;         /* Poisson ratio, -1 < nu < 0.5 */
+    double G;          /* shear modulus, Pa, > 0 (given, or eq. 7) */
+    double r_shaft;    /* radius of both shafts, m, > 0 */
+    double L_shaft;    /* length of both shafts, m, > 0 */
+    double face_width; /* gear face width l, m, > 0 */
+    double kp, kg;     /* pinion and gear tooth stiffnesses, N/m, > 0 */
+    double qmb_factor; /* factor of eq. (10), >= 0, default 0.2 */
+} gear_geometry;
+
+/* A value the reader derived, and how (for --check). */
+#define GEAR_CASE_MAXDERIVED 24
+typedef struct gear_derived {
+    char key[16];
+    char how[112];
+} gear_derived;
+
 typedef struct gear_case {
     gear_params p;
+    gear_geometry geo;
     gear_torque tin, tout;
     double t_end;      /* s, > 0 */
     double dt;         /* s, 0 = automatic */
@@ -47,6 +70,8 @@ typedef struct gear_case {
     gear_start start;
     char solver[32];   /* rk4 (default), arkode, arkode-implicit, ... */
     double rtol, atol; /* ARKode tolerances, 0 = solver default */
+    gear_derived derived[GEAR_CASE_MAXDERIVED]; /* derived values */
+    size_t n_derived;
     /* the raw entries, for --check and origins */
     gear_entry *entries;
     size_t n_entries;
@@ -59,11 +84,21 @@ typedef struct gear_case {
 int gear_case_load(gear_case *c, const char *path, const char *const *set,
                    size_t n_set, char *msg);
 
+/* The same for a file already in memory (len bytes; NULs are errors);
+ * `path` names it in messages and anchors relative profile paths. */
+int gear_case_load_buffer(gear_case *c, const char *path, const char *buf,
+                          size_t len, const char *const *set, size_t n_set,
+                          char *msg);
+
 void gear_case_free(gear_case *c);
 
 /* Origin of a key ("file:line", "--set", "default", "derived ..."). */
 const char *gear_case_origin(const gear_case *c, const char *key, char *buf,
                              size_t len);
+
+/* Print `  KEY = VALUE (origin)` for every input beyond the lumped
+ * parameters that is given or derived (geometry, material, mesh). */
+void gear_case_print_inputs(const gear_case *c, FILE *f);
 
 /* Known keys, NULL-terminated (for messages and --help). */
 extern const char *const gear_case_keys[];

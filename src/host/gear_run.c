@@ -26,7 +26,8 @@ static int choose_step(gear_run *r, char *msg)
     if (c->dt <= 0.0) {
         r->h = gear_auto_step_span(&r->model, c->output_dt, c->t_end);
     } else {
-        if (c->dt > r->model.h_max) {
+        /* The exact stepper is unconditionally stable (gear_discrete.h). */
+        if (c->dt > r->model.h_max && strcmp(c->solver, "exact") != 0) {
             snprintf(what, sizeof what,
                      "dt = %.6g s is above the RK4 stability limit %.6g s "
                      "(|lambda_max| = %.6g 1/s)",

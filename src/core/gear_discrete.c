@@ -1,0 +1,586 @@
+/* gear_discrete.c - the linear model's step as matrices: the RK4 propagator
+ * and the exact (zero/first-order hold) discretisation, computed once in
+ * double; the stepper that applies them (gear_discrete.h). No malloc, no
+ * stdio; the step does no division. */
+#include <math.h>
+#include <string.h>
+
+#include "gear/gear.h"
+#include "gear/gear_discrete.h"
+#include "gear_compensated.h"
+
+/* Augmented system: x (8), then the input coefficients of
+ * u(t + sigma h) = a + b sigma + c sigma^2, each 3 wide. */
+#define NA (GEAR_NX + 3 * GEAR_NU)
+#define TAYLOR_DEGREE 18 /* on ||Y||_1 <= 1: truncation <= 1/19! = 8.2e-18 */
+
+/* The vibration block z in gear_x_index order. */
+static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
+                                GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
+
+int gear_model_is_linear(const gear_model *m)
+{
+    (void)m;
+    return 1;
+}
+
+/* ------------------------------------------------ dense double helpers */
+
+/* C = A B for n x n row-major matrices; C may not alias A or B. */
+static void mat_mul(const double *A, const double *B, double *C, int n)
+{
+    int i, j, k;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            double s = 0.0;
+            for (k = 0; k < n; ++k) {
+                s += A[i * n + k] * B[k * n + j];
+            }
+            C[i * n + j] = s;
+        }
+    }
+}
+
+static double norm1(const double *M, int n)
+{
+    double best = 0.0;
+    int i, j;
+    for (j = 0; j < n; ++j) {
+        double s = 0.0;
+        for (i = 0; i < n; ++i) {
+            s += fabs(M[i * n + j]);
+        }
+        best = s > best ? s : best;
+    }
+    return best;
+}
+
+/* Parlett-Reinsch balancing with powers of two (exact): M <- D^-1 M D.
+ * Rows or columns without off-diagonal entries are left alone. */
+static void balance(double *M, double *d, int n)
+{
+    int i, j, sweep, done = 0;
+    for (i = 0; i < n; ++i) {
+        d[i] = 1.0;
+    }
+    for (sweep = 0; sweep < 64 && !done; ++sweep) {
+        done = 1;
+        for (i = 0; i < n; ++i) {
+            double c = 0.0, r = 0.0, f = 1.0, s;
+            for (j = 0; j < n; ++j) {
+                if (j != i) {
+                    c += fabs(M[j * n + i]);
+                    r += fabs(M[i * n + j]);
+                }
+            }
+            if (!(c > 0.0) || !(r > 0.0)) {
+                continue;
+            }
+            s = c + r;
+            while (c < 0.5 * r) {
+                f *= 2.0;
+                c *= 4.0;
+            }
+            while (c > 2.0 * r) {
+                f *= 0.5;
+                c *= 0.25;
+            }
+            if ((c + r) / f < 0.95 * s) {
+                done = 0;
+                d[i] *= f;
+                for (j = 0; j < n; ++j) {
+                    M[i * n + j] /= f;
+                    M[j * n + i] *= f;
+                }
+            }
+        }
+    }
+}
+
+/* M <- e^M - I (n <= NA): balancing, scaling by 2^-s to ||Y||_1 <= 1, the
+ * Taylor polynomial of degree TAYLOR_DEGREE for e^Y - I by Horner, then s
+ * squarings E <- 2E + E^2, which keep e^M - I accurate when it is small. */
+static void expm_minus_identity(double *M, int n)
+{
+    double d[NA], T[NA * NA], U[NA * NA];
+    double nrm;
+    int i, j, k, s = 0;
+    balance(M, d, n);
+    nrm = norm1(M, n);
+    while (nrm > 1.0 && s < 1000) {
+        nrm *= 0.5;
+        ++s;
+    }
+    for (i = 0; i < n * n; ++i) {
+        M[i] = ldexp(M[i], -s);
+    }
+    /* T = I + Y/m; T <- I + Y T / k for k = m-1 .. 2; E = Y T. */
+    for (i = 0; i < n * n; ++i) {
+        T[i] = M[i] / (double)TAYLOR_DEGREE;
+    }
+    for (i = 0; i < n; ++i) {
+        T[i * n + i] += 1.0;
+    }
+    for (k = TAYLOR_DEGREE - 1; k >= 2; --k) {
+        mat_mul(M, T, U, n);
+        for (i = 0; i < n * n; ++i) {
+            T[i] = U[i] / (double)k;
+        }
+        for (i = 0; i < n; ++i) {
+            T[i * n + i] += 1.0;
+        }
+    }
+    mat_mul(M, T, U, n);
+    for (k = 0; k < s; ++k) {
+        mat_mul(U, U, T, n);
+        for (i = 0; i < n * n; ++i) {
+            U[i] = 2.0 * U[i] + T[i];
+        }
+    }
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            M[i * n + j] = U[i * n + j] * d[i] / d[j];
+        }
+    }
+}
+
+/* ------------------------------------------------------------ matrices */
+
+static void compute_exact(gear_discrete_matrices *o, double A[][GEAR_NX],
+                          double B[][GEAR_NU], double h)
+{
+    double M[NA * NA];
+    int i, j;
+    memset(M, 0, sizeof M);
+    for (i = 0; i < GEAR_NX; ++i) {
+        for (j = 0; j < GEAR_NX; ++j) {
+            M[i * NA + j] = h * A[i][j];
+        }
+        for (j = 0; j < GEAR_NU; ++j) {
+            M[i * NA + GEAR_NX + j] = h * B[i][j];
+        }
+    }
+    /* In sigma = tau / h: a' = b, b' = 2 c, c' = 0. */
+    for (j = 0; j < GEAR_NU; ++j) {
+        M[(GEAR_NX + j) * NA + GEAR_NX + GEAR_NU + j] = 1.0;
+        M[(GEAR_NX + GEAR_NU + j) * NA + GEAR_NX + 2 * GEAR_NU + j] = 2.0;
+    }
+    expm_minus_identity(M, NA);
+    for (i = 0; i < GEAR_NX; ++i) {
+        for (j = 0; j < GEAR_NX; ++j) {
+            o->Fm[i][j] = M[i * NA + j];
+        }
+        for (j = 0; j < GEAR_NU; ++j) {
+            /* Responses to a, b, c: Gamma0, Gamma1, Q2. With a = u0,
+             * b = Delta - 2 delta2, c = 2 delta2: G2 = 2 Q2 - 2 Gamma1. */
+            const double g1 = M[i * NA + GEAR_NX + GEAR_NU + j];
+            const double q2 = M[i * NA + GEAR_NX + 2 * GEAR_NU + j];
+            o->G0[i][j] = M[i * NA + GEAR_NX + j];
+            o->G1[i][j] = g1;
+            o->G2[i][j] = 2.0 * q2 - 2.0 * g1;
+        }
+    }
+}
+
+/* RK4 with samples u0, um, u1 (X = hA, b = hB u):
+ *   x+ = (I + X + X^2/2 + X^3/6 + X^4/24) x + P0 b0 + Pm bm + P1 b1,
+ *   P0 = (I + X + X^2/2 + X^3/4)/6, Pm = (4I + 2X + X^2/2)/6, P1 = I/6;
+ * in the hold form G0 = P0 + Pm + P1 = I + X/2 + X^2/6 + X^3/24 (times hB),
+ * G1 = Pm/2 + P1 = I/2 + X/6 + X^2/24, G2 = -Pm/2 = -(I/3 + X/6 + X^2/24). */
+static void compute_rk4(gear_discrete_matrices *o, double A[][GEAR_NX],
+                        double B[][GEAR_NU], double h)
+{
+    double X[GEAR_NX * GEAR_NX], T[GEAR_NX * GEAR_NX], U[GEAR_NX * GEAR_NX];
+    double hB[GEAR_NX][GEAR_NU], XB[GEAR_NX][GEAR_NU], X2B[GEAR_NX][GEAR_NU];
+    int i, j, k;
+    for (i = 0; i < GEAR_NX; ++i) {
+        for (j = 0; j < GEAR_NX; ++j) {
+            X[i * GEAR_NX + j] = h * A[i][j];
+        }
+        for (j = 0; j < GEAR_NU; ++j) {
+            hB[i][j] = h * B[i][j];
+        }
+    }
+    /* T = I + X/2 (I + X/3 (I + X/4)); R - I = X T; G0 = T hB. */
+    for (i = 0; i < GEAR_NX * GEAR_NX; ++i) {
+        T[i] = X[i] / 4.0 + ((i % (GEAR_NX + 1) == 0) ? 1.0 : 0.0);
+    }
+    for (k = 3; k >= 2; --k) {
+        mat_mul(X, T, U, GEAR_NX);
+        for (i = 0; i < GEAR_NX * GEAR_NX; ++i) {
+            T[i] = U[i] / (double)k + ((i % (GEAR_NX + 1) == 0) ? 1.0 : 0.0);
+        }
+    }
+    mat_mul(X, T, U, GEAR_NX);
+    for (i = 0; i < GEAR_NX; ++i) {
+        for (j = 0; j < GEAR_NX; ++j) {
+            o->Fm[i][j] = U[i * GEAR_NX + j];
+        }
+    }
+    for (i = 0; i < GEAR_NX; ++i) {
+        for (j = 0; j < GEAR_NU; ++j) {
+            double g = 0.0, xb = 0.0;
+            for (k = 0; k < GEAR_NX; ++k) {
+                g += T[i * GEAR_NX + k] * hB[k][j];
+                xb += X[i * GEAR_NX + k] * hB[k][j];
+            }
+            o->G0[i][j] = g;
+            XB[i][j] = xb;
+        }
+    }
+    for (i = 0; i < GEAR_NX; ++i) {
+        for (j = 0; j < GEAR_NU; ++j) {
+            double s = 0.0;
+            for (k = 0; k < GEAR_NX; ++k) {
+                s += X[i * GEAR_NX + k] * XB[k][j];
+            }
+            X2B[i][j] = s;
+        }
+    }
+    for (i = 0; i < GEAR_NX; ++i) {
+        for (j = 0; j < GEAR_NU; ++j) {
+            o->G1[i][j] = hB[i][j] / 2.0 + XB[i][j] / 6.0 + X2B[i][j] / 24.0;
+            o->G2[i][j] = -(hB[i][j] / 3.0 + XB[i][j] / 6.0 + X2B[i][j] / 24.0);
+        }
+    }
+}
+
+int gear_discrete_matrices_compute(gear_discrete_matrices *self,
+                                   const gear_params *p, double h,
+                                   gear_discrete_kind kind)
+{
+    double A[GEAR_NX][GEAR_NX], B[GEAR_NX][GEAR_NU];
+    int err;
+    if (self == NULL || p == NULL) {
+        return GEAR_ERR_NULL;
+    }
+    err = gear_params_validate(p);
+    if (err != GEAR_OK) {
+        return err;
+    }
+    if (!(h > 0.0) || !(h < 1e300)) {
+        return GEAR_ERR_STEP;
+    }
+    if (kind != GEAR_DISCRETE_RK4 && kind != GEAR_DISCRETE_EXACT) {
+        return GEAR_ERR_RANGE;
+    }
+    gear_linear_system(p, A, B);
+    self->kind = kind;
+    self->h = h;
+    if (kind == GEAR_DISCRETE_EXACT) {
+        compute_exact(self, A, B, h);
+    } else {
+        compute_rk4(self, A, B, h);
+    }
+    return GEAR_OK;
+}
+
+double gear_discrete_spectral_radius(const gear_discrete_matrices *self)
+{
+    double Fz[GEAR_NZ * GEAR_NZ];
+    int i, j;
+    for (i = 0; i < GEAR_NZ; ++i) {
+        for (j = 0; j < GEAR_NZ; ++j) {
+            Fz[i * GEAR_NZ + j] =
+                self->Fm[ZI[i]][ZI[j]] + (i == j ? 1.0 : 0.0);
+        }
+    }
+    return gear_spectral_radius(Fz, GEAR_NZ);
+}
+
+int gear_discrete_coef_init(gear_discrete_coef *self, const gear_params *p,
+                            const gear_discrete_matrices *mats)
+{
+    double rho, J, h;
+    int i, j;
+    if (self == NULL || p == NULL || mats == NULL) {
+        return GEAR_ERR_NULL;
+    }
+    h = mats->h;
+    rho = p->rp / p->rg;
+    J = p->Im + p->Ip + (p->Ig + p->IL) * rho * rho;
+    for (i = 0; i < GEAR_NZ; ++i) {
+        for (j = 0; j < GEAR_NZ; ++j) {
+            self->Dz[i][j] = (gear_real)mats->Fm[ZI[i]][ZI[j]];
+        }
+        for (j = 0; j < GEAR_NU; ++j) {
+            self->G0z[i][j] = (gear_real)mats->G0[ZI[i]][j];
+        }
+        for (j = 0; j < 2; ++j) {
+            self->G1z[i][j] = (gear_real)mats->G1[ZI[i]][j];
+            self->G2z[i][j] = (gear_real)mats->G2[ZI[i]][j];
+        }
+    }
+    {
+        /* th1 J = Th + (Ip + rho^2 (Ig + IL)) s1 + rho (Ig + IL)/rg d
+         *        + rho IL s2, and the same for w1 with the rates. */
+        const double k[3] = {(p->Ip + rho * rho * (p->Ig + p->IL)) / J,
+                             rho * (p->Ig + p->IL) / (p->rg * J),
+                             rho * p->IL / J};
+        for (i = 0; i < 3; ++i) {
+            self->k[i] = (gear_real)k[i];
+            self->hk[i] = (gear_real)(h * k[i]);
+        }
+    }
+    self->w_q[0] = (gear_real)(h / J);
+    self->w_q[1] = (gear_real)(h / (2.0 * J));
+    self->w_q[2] = (gear_real)(-h / (3.0 * J));
+    self->th_q[0] = (gear_real)(h * h / (2.0 * J));
+    self->th_q[1] = (gear_real)(h * h / (6.0 * J));
+    self->th_q[2] = (gear_real)(-h * h / (6.0 * J));
+    self->rho = (gear_real)rho;
+    gear_split_double(h, &self->h_r, &self->h_lo);
+    return GEAR_OK;
+}
+
+/* --------------------------------------------------------------- steps */
+
+/* Advance s by one step of c given the input terms of the vibration block
+ * (iz), of w1 (iw) and of th1 beyond h w1 (ith). */
+static void advance(gear_state *s, const gear_discrete_coef *c,
+                    const gear_real *iz, gear_real iw, gear_real ith)
+{
+    gear_real *x = s->x;
+    const gear_real w1 = x[GEAR_X_W1];
+    gear_real z[GEAR_NZ], dz[GEAR_NZ], p, e;
+    int i;
+    z[0] = x[GEAR_X_S1];
+    z[1] = x[GEAR_X_D];
+    z[2] = x[GEAR_X_S2];
+    z[3] = x[GEAR_X_V1];
+    z[4] = x[GEAR_X_VD];
+    z[5] = x[GEAR_X_V2];
+    for (i = 0; i < GEAR_NZ; ++i) {
+        const gear_real *r = c->Dz[i];
+        dz[i] = iz[i] + ((r[0] * z[0] + r[1] * z[1]) + (r[2] * z[2] + r[3] * z[3]) +
+                         (r[4] * z[4] + r[5] * z[5]));
+    }
+    x[GEAR_X_S1] = z[0] + dz[0];
+    x[GEAR_X_D] = z[1] + dz[1];
+    x[GEAR_X_S2] = z[2] + dz[2];
+    x[GEAR_X_V1] = z[3] + dz[3];
+    x[GEAR_X_VD] = z[4] + dz[4];
+    x[GEAR_X_V2] = z[5] + dz[5];
+    /* th1 += h w1 + k.ds - h k.v + ith;  w1 += k.dv + iw. */
+    gear_two_prod(c->h_r, w1, &p, &e);
+    gear_add_angle(s, p,
+                   e + c->h_r * s->w1_lo + c->h_lo * w1 +
+                       ((c->k[0] * dz[0] + c->k[1] * dz[1] + c->k[2] * dz[2]) -
+                        (c->hk[0] * z[3] + c->hk[1] * z[4] + c->hk[2] * z[5]) +
+                        ith));
+    gear_add_rate(s, (c->k[0] * dz[3] + c->k[1] * dz[4] + c->k[2] * dz[5]) + iw);
+}
+
+/* Input terms for samples u0 and the ramp/curvature Delta, delta2. */
+static void advance_inputs(gear_state *s, const gear_discrete_coef *c,
+                           const gear_real u0[2], const gear_real du[2],
+                           const gear_real dd[2])
+{
+    gear_real iz[GEAR_NZ];
+    const gear_real tau0 = u0[0] - c->rho * u0[1];
+    const gear_real tau1 = du[0] - c->rho * du[1];
+    const gear_real tau2 = dd[0] - c->rho * dd[1];
+    int i;
+    for (i = 0; i < GEAR_NZ; ++i) {
+        iz[i] = (c->G0z[i][0] * u0[0] + c->G0z[i][1] * u0[1] + c->G0z[i][2]) +
+                (c->G1z[i][0] * du[0] + c->G1z[i][1] * du[1]) +
+                (c->G2z[i][0] * dd[0] + c->G2z[i][1] * dd[1]);
+    }
+    advance(s, c, iz, c->w_q[0] * tau0 + c->w_q[1] * tau1 + c->w_q[2] * tau2,
+            c->th_q[0] * tau0 + c->th_q[1] * tau1 + c->th_q[2] * tau2);
+}
+
+/* Refresh the held-input terms when (tin, tout) changed. */
+static void held_terms(gear_discrete *self, gear_real tin, gear_real tout)
+{
+    const gear_discrete_coef *c = &self->c;
+    gear_real tau;
+    int i;
+    if (self->held_valid && !(tin < self->held_tin || tin > self->held_tin ||
+                              tout < self->held_tout || tout > self->held_tout)) {
+        return;
+    }
+    for (i = 0; i < GEAR_NZ; ++i) {
+        self->held_z[i] = c->G0z[i][0] * tin + c->G0z[i][1] * tout + c->G0z[i][2];
+    }
+    tau = tin - c->rho * tout;
+    self->held_w = c->w_q[0] * tau;
+    self->held_th = c->th_q[0] * tau;
+    self->held_tin = tin;
+    self->held_tout = tout;
+    self->held_valid = 1;
+}
+
+void gear_discrete_step_torques(gear_discrete *self, gear_real tin_Nm,
+                                gear_real tout_Nm)
+{
+    held_terms(self, tin_Nm, tout_Nm);
+    advance(&self->s, &self->c, self->held_z, self->held_w, self->held_th);
+    ++self->n;
+}
+
+/* One step of length c->h_r from t with the model's profiles, sampled as
+ * gear_rk4 does: at t, t + h/2 and t + h on the piece of the midpoint. The
+ * midpoint sample matters only for curved (sine) inputs or RK4. */
+static void profile_step(const gear_model *m, gear_state *s,
+                         const gear_discrete_coef *c, gear_discrete_kind kind,
+                         gear_time t)
+{
+    const gear_real h = c->h_r;
+    const gear_time t_mid = t + (gear_time)(GEAR_R(0.5) * h);
+    gear_real u0[2], u1[2], du[2], dd[2] = {GEAR_R(0.0), GEAR_R(0.0)};
+    gear_model_torques(m, t, t_mid, &u0[0], &u0[1]);
+    gear_model_torques(m, t + (gear_time)h, t_mid, &u1[0], &u1[1]);
+    du[0] = u1[0] - u0[0];
+    du[1] = u1[1] - u0[1];
+    if (kind == GEAR_DISCRETE_RK4 || m->tin.kind == GEAR_PROFILE_SINE ||
+        m->tout.kind == GEAR_PROFILE_SINE) {
+        gear_real um[2];
+        gear_model_torques(m, t_mid, t_mid, &um[0], &um[1]);
+        dd[0] = (u0[0] - GEAR_R(2.0) * um[0]) + u1[0];
+        dd[1] = (u0[1] - GEAR_R(2.0) * um[1]) + u1[1];
+    }
+    advance_inputs(s, c, u0, du, dd);
+}
+
+/* A piece of a split step: its own matrices, computed here. */
+static void sub_step(gear_discrete *self, gear_time t, gear_time len)
+{
+    gear_discrete_matrices mats;
+    gear_discrete_coef c;
+    const gear_real len_r = (gear_real)len;
+    if (!(len_r > GEAR_R(0.0)) ||
+        gear_discrete_matrices_compute(&mats, self->model->p, (double)len_r,
+                                       self->kind) != GEAR_OK) {
+        return; /* a piece below gear_real's resolution: nothing to do */
+    }
+    gear_discrete_coef_init(&c, self->model->p, &mats);
+    c.h_lo = GEAR_R(0.0); /* as gear_rk4: the piece is len_r */
+    profile_step(self->model, &self->s, &c, self->kind, t);
+}
+
+/* Earliest corner of either profile strictly after t, or -1. */
+static gear_time next_corner(const gear_model *m, gear_time t)
+{
+    gear_time a, b;
+    const int ha = gear_profile_next_corner(&m->tin, t, &a);
+    const int hb = gear_profile_next_corner(&m->tout, t, &b);
+    if (ha && hb) {
+        return a < b ? a : b;
+    }
+    return ha ? a : (hb ? b : (gear_time)-1);
+}
+
+gear_time gear_discrete_time(const gear_discrete *self)
+{
+    return self->t0 + (gear_time)self->n * (gear_time)self->h;
+}
+
+void gear_discrete_inputs_changed(gear_discrete *self)
+{
+    self->next_corner = next_corner(self->model, gear_discrete_time(self));
+    self->held_valid = 0;
+}
+
+void gear_discrete_step(gear_discrete *self)
+{
+    const gear_model *m = self->model;
+    gear_time t = gear_discrete_time(self);
+    const gear_time t_end =
+        self->t0 + (gear_time)(self->n + 1u) * (gear_time)self->h;
+    if (m->tin.kind == GEAR_PROFILE_CONST && m->tout.kind == GEAR_PROFILE_CONST) {
+        held_terms(self, m->tin.value, m->tout.value);
+        advance(&self->s, &self->c, self->held_z, self->held_w, self->held_th);
+        ++self->n;
+        return;
+    }
+    if (self->next_corner > t && self->next_corner < t_end) {
+        /* Split at each corner inside the step, as gear_rk4_step does. */
+        while (self->next_corner > t && self->next_corner < t_end) {
+            const gear_time c = self->next_corner;
+            sub_step(self, t, c - t);
+            t = c;
+            self->next_corner = next_corner(m, c);
+        }
+        sub_step(self, t, t_end - t);
+    } else {
+        profile_step(m, &self->s, &self->c, self->kind, t);
+    }
+    ++self->n;
+    if (self->next_corner >= (gear_time)0 && self->next_corner <= t_end) {
+        self->next_corner = next_corner(m, t_end);
+    }
+}
+
+/* ---------------------------------------------------------------- init */
+
+static int init_common(gear_discrete *self, const gear_model *m,
+                       const gear_state *s0, gear_time t0)
+{
+    if (self == NULL || m == NULL || s0 == NULL || m->p == NULL) {
+        return GEAR_ERR_NULL;
+    }
+    if (!gear_model_is_linear(m)) {
+        return GEAR_ERR_RANGE;
+    }
+    if (!isfinite(t0)) {
+        return GEAR_ERR_NONFINITE;
+    }
+    return GEAR_OK;
+}
+
+int gear_discrete_init_matrices(gear_discrete *self, const gear_model *m,
+                                const gear_state *s0,
+                                const gear_discrete_matrices *mats,
+                                gear_time t0)
+{
+    int err = init_common(self, m, s0, t0);
+    if (err != GEAR_OK) {
+        return err;
+    }
+    if (mats == NULL) {
+        return GEAR_ERR_NULL;
+    }
+    if (!(mats->h > 0.0) || !(mats->h < 1e300)) {
+        return GEAR_ERR_STEP;
+    }
+    if (mats->kind != GEAR_DISCRETE_RK4 && mats->kind != GEAR_DISCRETE_EXACT) {
+        return GEAR_ERR_RANGE;
+    }
+    if (mats->kind == GEAR_DISCRETE_RK4 && mats->h > m->h_max) {
+        return GEAR_ERR_UNSTABLE_STEP;
+    }
+    memset(self, 0, sizeof *self);
+    self->model = m;
+    self->s = *s0;
+    self->n = 0;
+    self->t0 = t0;
+    self->h = mats->h;
+    self->kind = mats->kind;
+    gear_discrete_coef_init(&self->c, m->p, mats);
+    self->held_valid = 0;
+    self->next_corner = next_corner(m, t0);
+    return GEAR_OK;
+}
+
+int gear_discrete_init(gear_discrete *self, const gear_model *m,
+                       const gear_state *s0, double h, gear_time t0,
+                       gear_discrete_kind kind)
+{
+    gear_discrete_matrices mats;
+    int err = init_common(self, m, s0, t0);
+    if (err != GEAR_OK) {
+        return err;
+    }
+    if (!(h > 0.0) || !(h < 1e300)) {
+        return GEAR_ERR_STEP;
+    }
+    if (kind == GEAR_DISCRETE_RK4 && h > m->h_max) {
+        return GEAR_ERR_UNSTABLE_STEP;
+    }
+    err = gear_discrete_matrices_compute(&mats, m->p, h, kind);
+    if (err != GEAR_OK) {
+        return err;
+    }
+    return gear_discrete_init_matrices(self, m, s0, &mats, t0);
+}

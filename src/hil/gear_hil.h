@@ -1,0 +1,101 @@
+/*
+ * gear_hil.h - the hardware-in-the-loop mode of gearc: `gearc --hil FILE
+ * --can socketcan:vcan0 | socketcand:HOST:PORT [options]`.
+ *
+ * The CLI reads the parameter file into a model and an initial state (the
+ * file's torque profiles are not used: the torques come from the rig) and
+ * calls gear_hil_run with the options below. Frames: tools/gearc.dbc,
+ * src/hil/gear_frames.h.
+ *
+ * Free-running (default): a periodic loop on clock_nanosleep(CLOCK_MONOTONIC,
+ * TIMER_ABSTIME). Each tick it drains the received frames (bounded to a
+ * quarter of the period), decodes them (bad frames are counted by kind and
+ * ignored; the last valid GearCmd sets the torques), applies the watchdog,
+ * advances the core by one period in RK4 substeps and sends the eight state
+ * frames. A tick whose work ends past the next deadline is an overrun: the
+ * missed deadlines are skipped (simulated time = ticks * period, it falls
+ * behind the wall clock), never caught up in a burst.
+ *
+ * Lockstep (--lockstep): no clock; exactly one tick per valid GearCmd, its
+ * state frames sent before the next command is taken (and only when the
+ * transport can take all eight: the rig is never sent a partial tick).
+ * Deterministic: the run equals `gearc --batch` on the tick-held torques.
+ * No watchdog, no overruns in this mode.
+ *
+ * Watchdog (free-running): no valid GearCmd for watchdog_ms -> both torques
+ * 0 N m and Status_WatchdogTripped set, from the start until the first
+ * command too; it recovers with the next valid command. A trip is counted
+ * at each healthy -> tripped transition.
+ *
+ * Reconnection: a new socketcand client (or a socketcan peer after the
+ * watchdog) restarts the alive-counter check: its first counter is taken
+ * as it is.
+ */
+#ifndef GEAR_HIL_H
+#define GEAR_HIL_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "gear/gear.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct gear_hil_options {
+    const char *can;       /* transport spec, required: "socketcan:IFACE" or
+                              "socketcand:HOST:PORT" (PORT 0: any free one) */
+    uint32_t base_id;      /* CAN base ID, default 0x100, <= 0x7E8 */
+    uint32_t period_us;    /* tick period, default 1000, 10..1000000 */
+    int lockstep;          /* one tick per valid command, no clock */
+    uint32_t watchdog_ms;  /* default 50; 0 disables (free-running only) */
+    const char *log_path;  /* candump -L log of every frame in and out, or
+                              NULL; written to FILE.tmp-* and renamed at the
+                              end */
+    double duration_s;     /* stop after round(duration / period) ticks;
+                              0 = until SIGINT/SIGTERM */
+    int rt;                /* ask for SCHED_FIFO + mlockall; report if not */
+    int rt_priority;       /* SCHED_FIFO priority, default 50 */
+    FILE *report;          /* statistics and notices; NULL = stderr */
+    int quiet;             /* no startup line */
+} gear_hil_options;
+
+/* Defaults as above (can = NULL: the caller must set it). */
+void gear_hil_options_default(gear_hil_options *o);
+
+/* The command-line options of --hil, for the CLI's option table:
+ * name, whether it takes a value, help text. NULL-terminated. */
+typedef struct gear_hil_option_spec {
+    const char *name;
+    int has_value;
+    const char *help;
+} gear_hil_option_spec;
+extern const gear_hil_option_spec gear_hil_option_specs[];
+
+/* Apply one option (name as in gear_hil_option_specs, value NULL or "" for
+ * flags) to *o; value strings are kept by pointer. 0, or -1 with a message
+ * ("--period-us 'x': ...") in msg (msglen bytes): exit 2. */
+int gear_hil_option_set(gear_hil_options *o, const char *name, const char *value,
+                        char *msg, size_t msglen);
+
+/* Run the HIL loop until the duration or a signal; prints the statistics
+ * to opt->report. The model's profiles are replaced by constant torques
+ * (gear_model_set_torques) each tick; s0 is the initial state.
+ *
+ * Substeps: N = ceil(period / h_substep) RK4 steps of period / N per tick;
+ * h_substep <= 0 picks gear_auto_step(model, period). The startup line
+ * reports N and the step (compare with `gearc --batch --dt H --output-dt
+ * PERIOD`).
+ *
+ * Returns the exit code: 0 done; 2 bad options (message printed);
+ * 1 runtime failure: transport cannot open (port in use, no CAN interface),
+ * state went non-finite, transport failure, log write failure. */
+int gear_hil_run(const gear_hil_options *opt, gear_model *model,
+                 const gear_state *s0, double h_substep);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GEAR_HIL_H */

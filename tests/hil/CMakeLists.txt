@@ -1,0 +1,39 @@
+# tests/hil: the HIL frames, transports and loop (issue 4). Pulled in by
+# tests/CMakeLists.txt; uses its gear_check_test().
+#
+# C (Check): frames against the shared vectors (generated from the DBC by
+# tools/gen_vectors.py), the socketcand parser and server, the candump
+# writer. Python (pytest, in the project venv .venv): cantools against the
+# same vectors, and gearc --hil end to end over socketcand on loopback.
+
+set(GEAR_HIL_VECTORS ${CMAKE_CURRENT_SOURCE_DIR}/vectors.csv)
+
+gear_check_test(test_hil_frames SOURCES test_frames.c LIBS gear_frames LABELS hil)
+target_compile_definitions(test_hil_frames PRIVATE
+  GEAR_HIL_VECTORS_DEFAULT="${GEAR_HIL_VECTORS}")
+gear_check_test(test_hil_scd_proto SOURCES test_scd_proto.c LIBS gear_hil LABELS hil)
+gear_check_test(test_hil_candump SOURCES test_candump.c LIBS gear_hil LABELS hil)
+gear_check_test(test_hil_socketcand_server SOURCES test_transport_socketcand.c
+  LIBS gear_hil LABELS hil)
+
+# Python tests: need the venv (python3 -m venv .venv &&
+# .venv/bin/pip install -r tools/requirements.txt).
+set(GEARC_PYTHON "${CMAKE_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
+    "Python with python-can, cantools, pytest (tools/requirements.txt)")
+if(EXISTS "${GEARC_PYTHON}")
+  add_test(NAME pytest_hil_dbc
+    COMMAND ${GEARC_PYTHON} -m pytest -q -p no:cacheprovider
+            ${CMAKE_SOURCE_DIR}/tools/tests
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  add_test(NAME pytest_hil_socketcand
+    COMMAND ${GEARC_PYTHON} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_hil_socketcand.py
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pytest_hil_dbc pytest_hil_socketcand PROPERTIES
+    LABELS "hil;python;nosan"
+    ENVIRONMENT "GEARC_EXE=$<TARGET_FILE:gearc>;GEAR_HIL_VECTORS=${GEAR_HIL_VECTORS}")
+  set_tests_properties(pytest_hil_socketcand PROPERTIES TIMEOUT 600 RUN_SERIAL ON)
+else()
+  message(WARNING "HIL Python tests not registered: ${GEARC_PYTHON} missing "
+          "(python3 -m venv .venv && .venv/bin/pip install -r tools/requirements.txt)")
+endif()

@@ -5,7 +5,16 @@ JOBS       ?= 2
 CMAKE_ARGS ?=
 PARAMS     ?= examples/table1.params
 
-.PHONY: all build run test test-asan deps bench clean help fuzz fuzz-build
+.PHONY: all build run test test-asan deps bench clean help fuzz fuzz-build lint
+
+## make lint: cppcheck and clang-tidy over src/ and include/, warnings as errors
+LINT_SOURCES = $(wildcard src/core/*.c src/host/*.c src/cli/*.c src/hil/*.c src/offline/*.c src/analysis/*.c)
+lint:
+	cmake -S . -B $(BUILD) -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
+	cppcheck --quiet --enable=warning,performance,portability --std=c99 --error-exitcode=1 \
+	  --inline-suppr --suppressions-list=.cppcheck-suppressions -Iinclude -Isrc/host -Isrc/cli -Isrc/hil \
+	  src/core src/host src/cli src/hil $(wildcard src/offline src/analysis)
+	clang-tidy -p $(BUILD) --quiet $(LINT_SOURCES)
 
 all: build
 
@@ -26,6 +35,7 @@ test: deps
 	cmake --build $(BUILD) -j $(JOBS)
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	$(MAKE) --no-print-directory test-asan
+	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(FUZZ_SMOKE_SECONDS)
 
 ## the whole C test suite again under AddressSanitizer + UBSan
 test-asan:
@@ -48,6 +58,7 @@ help:
 
 ## make fuzz: libFuzzer on the parsers, FUZZ_SECONDS each (default 60)
 FUZZ_SECONDS ?= 60
+FUZZ_SMOKE_SECONDS ?= 10
 BUILD_FUZZ   ?= build-fuzz
 fuzz-build:
 	CC=clang cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=Debug -DGEARC_FUZZ=ON \

@@ -41,6 +41,20 @@ target_compile_definitions(test_float_longrun PRIVATE
   LONGRUN_FLOAT="$<TARGET_FILE:longrun_float>")
 add_dependencies(test_float_longrun longrun_double longrun_float)
 
+# Reliability: the bad-input catalogue, a full disk, valgrind on the CLI.
+add_test(NAME bad_inputs_catalogue
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalogue.sh $<TARGET_FILE:gearc>)
+add_test(NAME full_disk
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability/full_disk.sh $<TARGET_FILE:gearc>
+                 ${CMAKE_SOURCE_DIR}/examples/table1.params
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME valgrind_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability/valgrind_cli.sh $<TARGET_FILE:gearc>
+                 ${CMAKE_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(bad_inputs_catalogue full_disk PROPERTIES LABELS "reliability")
+set_tests_properties(valgrind_cli PROPERTIES LABELS "reliability;nosan")
+
 foreach(sub hil analysis offline)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})

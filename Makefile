@@ -5,7 +5,7 @@ JOBS       ?= 2
 CMAKE_ARGS ?=
 PARAMS     ?= examples/table1.params
 
-.PHONY: all build run test test-asan deps bench clean help fuzz fuzz-build lint
+.PHONY: all build run test test-asan deps bench bench-hil clean help fuzz fuzz-build lint
 
 ## make lint: cppcheck and clang-tidy over src/ and include/, warnings as errors
 LINT_SOURCES = $(wildcard src/core/*.c src/host/*.c src/cli/*.c src/hil/*.c src/offline/*.c src/analysis/*.c)
@@ -49,6 +49,10 @@ bench: build
 	./$(BUILD)/bench/gear_bench_double
 	./$(BUILD)/bench/gear_bench_float
 	./bench/bench_cli.sh ./$(BUILD)/gearc $(PARAMS)
+
+## make bench-hil: free-running HIL over socketcand at 1 kHz and 10 kHz, 30 s each
+bench-hil: build
+	.venv/bin/python tools/bench_hil.py --gearc ./$(BUILD)/gearc --rt --spin-us 70
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN)

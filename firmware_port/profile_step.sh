@@ -4,7 +4,8 @@
 # SysTick timing. QEMU runs the image with -singlestep (one instruction
 # per translation block) and -d exec,nochain (one log line per executed
 # block, tagged with the enclosing symbol), once in "bench 0" and once in
-# "bench N" mode; the difference of the per-symbol counts divided by N is
+# "bench N" mode (with -icount shift=0, so that SysTick fires at the same
+# instructions in both runs); the difference of the per-symbol counts divided by N is
 # the cost of one gear_rk4_step (calibration and setup cancel out).
 #
 #   profile_step.sh [IMAGE] [N]     (default build/gear_fw_m4f_float.elf, 100)
@@ -17,7 +18,7 @@ trap 'rm -rf "$T"' EXIT
 case "$(basename "$IMG")" in *m3*) M=mps2-an385 ;; *) M=mps2-an386 ;; esac
 for n in 0 "$N"; do
     timeout 600 qemu-system-arm -M "$M" -nographic -monitor none -serial none \
-        -semihosting-config enable=on,target=native -singlestep \
+        -semihosting-config enable=on,target=native -icount shift=0 -singlestep \
         -d exec,nochain -D "$T/exec_$n.log" -kernel "$IMG" -append "bench $n" \
         </dev/null >/dev/null 2>&1 || { echo "profile_step.sh: qemu failed" >&2; exit 1; }
     awk '/^Trace/ {c[$NF]++} END {for (k in c) print k, c[k]}' "$T/exec_$n.log" |

@@ -55,7 +55,7 @@ add_test(NAME valgrind_cli
 set_tests_properties(bad_inputs_catalogue full_disk PROPERTIES LABELS "reliability")
 set_tests_properties(valgrind_cli PROPERTIES LABELS "reliability;nosan")
 
-foreach(sub hil analysis offline)
+foreach(sub hil analysis offline fast)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

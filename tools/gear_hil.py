@@ -320,7 +320,8 @@ def parse_pauses(specs):
     return dict(out)
 
 
-def run_feed(args, tin: Profile, tout: Profile, out=sys.stderr):
+def run_feed(args, tin: Profile, tout: Profile, out=None):
+    out = out if out is not None else sys.stderr
     rate = args.rate
     period = 1.0 / rate
     sim_period = (args.period_us * 1e-6) if args.period_us else period
@@ -503,7 +504,8 @@ def rewrite_params(src: str, dst: str, drop: set, add: dict):
             out.write(f"{k} = {v}\n")
 
 
-def run_compare(args, out=sys.stdout):
+def run_compare(args, out=None):
+    out = out if out is not None else sys.stdout
     params_path = args.params
     params = read_params(params_path)
     base_dir = os.path.dirname(os.path.abspath(params_path))

@@ -205,15 +205,16 @@ typedef struct gear_mesh_coef {
     int events;  /* RK4 splits its steps at located piece changes */
     int piece;   /* -1: pieces from the state; >= 0: forced (substeps) */
     int backlash, damp_contact, square, crack, phase, n_kf, n_ste;
-    gear_real b, d0, fc, kmb;          /* m, m, N, N/m */
+    gear_real b, d0, fc, kmb, k0;      /* m, m, N, N/m, N/m (constant k) */
     gear_real k_single, k_double;      /* N/m */
-    gear_real zp_over_2pi, period;     /* z_p / (2 pi), 2 pi / z_p */
-    gear_real eps1;                    /* eps - 1, in mesh periods */
-    gear_real crack_start, crack_width, crack_keep; /* rad, rad, 1 - depth */
-    gear_real gap_nudge;               /* rad: the piece beyond a boundary */
+    gear_real zp, inv_zp, zp_over_2pi; /* z_p, 1/z_p, z_p / (2 pi) */
+    /* phase quantities in mesh periods (u = z_p theta2 / (2 pi)) */
+    gear_real eps1;                    /* eps - 1: two pairs in contact */
+    gear_real crack_tooth, crack_width, crack_keep; /* tooth, eps, 1 - depth */
+    gear_real nudge;                   /* the side of a crossed boundary */
+    gear_real tol;                     /* event location, relative to h */
     gear_real kf_cos[GEAR_MESH_MAX_HARMONICS], kf_sin[GEAR_MESH_MAX_HARMONICS];
     gear_real ste_cos[GEAR_MESH_MAX_HARMONICS], ste_sin[GEAR_MESH_MAX_HARMONICS];
-    long splits;                       /* unused by the core; for drivers */
 } gear_mesh_coef;
 
 /* The model: parameters turned into step coefficients, plus its inputs.

@@ -89,18 +89,22 @@ int gear_discrete_matrices_compute(gear_discrete_matrices *self,
  * double eigenvalue 1 exactly). Above 1: unstable (RK4 above its limit). */
 double gear_discrete_spectral_radius(const gear_discrete_matrices *self);
 
-/* The step coefficients (what a step reads), in gear_real. (ro) */
+/* The step coefficients (what a step reads), in gear_real. (ro)
+ * Laid out by columns over 8 rows so that the step's products vectorise;
+ * rows in the order s1, d, v1, vd, s2, v2, th1, w1. C[j][q] is the gain of
+ * z_j on row q (rows of z: F - I; th1: -h k on the rates; w1: 0), Gu[c][q]
+ * that of input term c (Tin, Tout, 1 held; Delta Tin, Delta Tout; delta2
+ * Tin, delta2 Tout) on the rows of z (0 on th1 and w1, which take
+ * tau = Tin - rho Tout through w_q and th_q). */
 typedef struct gear_discrete_coef {
-    gear_real Dz[GEAR_NZ][GEAR_NZ];  /* F_zz - I */
-    gear_real G0z[GEAR_NZ][GEAR_NU]; /* z rows of G0, G1, G2 */
-    gear_real G1z[GEAR_NZ][2];
-    gear_real G2z[GEAR_NZ][2];
-    gear_real k[3];     /* w1 = L/J + k.(v1, vd, v2), th1 = Th/J + k.(s1, d, s2) */
-    gear_real hk[3];    /* h k */
-    gear_real w_q[3];   /* w1 gains of tau0, tauDelta, taudelta2: h/J (1, 1/2, -1/3) */
-    gear_real th_q[3];  /* th1 gains: h^2/J (1/2, 1/6, -1/6) */
-    gear_real rho;      /* rp/rg: tau = Tin - rho Tout */
+    gear_real C[GEAR_NZ][GEAR_NX];
+    gear_real Gu[7][GEAR_NX];
+    gear_real k[3];      /* w1 = L/J + k.(v1, vd, v2), th1 = Th/J + k.(s1, d, s2) */
+    gear_real w_q[3];    /* w1 gains of tau0, tauDelta, taudelta2: h/J (1, 1/2, -1/3) */
+    gear_real th_q[3];   /* th1 gains: h^2/J (1/2, 1/6, -1/6) */
+    gear_real rho;       /* rp/rg: tau = Tin - rho Tout */
     gear_real h_r, h_lo; /* h = h_r + h_lo */
+    gear_real h_hi, h_tail; /* Dekker split of h_r (for h w1 exactly) */
 } gear_discrete_coef;
 
 /* Coefficients from matrices (computed here or exported by gearc
@@ -120,12 +124,12 @@ typedef struct gear_discrete {
     gear_time next_corner;   /* (ro) next profile corner, or < 0 for none */
     gear_discrete_coef c;    /* (ro) */
     /* (ro) cache of the held-input terms for the last (tin, tout) */
-    gear_real held_tin, held_tout, held_z[GEAR_NZ], held_w, held_th;
+    gear_real held_tin, held_tout, held_u[GEAR_NX]; /* input rows */
     int held_valid;
 } gear_discrete;
 
 /* 1 when the model is linear and time-invariant (the fast paths apply).
- * The nonlinear mesh features will clear it; for now always 1. */
+ * 0 when a nonlinear mesh feature is on (gear_model_set_mesh). */
 int gear_model_is_linear(const gear_model *m);
 
 /* Compute the matrices for h and set up; the state is copied.

@@ -1,11 +1,19 @@
 /* gear_cli_modes.c - the table of modes and solvers the CLI dispatches to. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "gear_cli.h"
+#include "gear_solve_fast.h"
 #ifdef GEARC_HAVE_SUNDIALS
 #include "gear_arkode.h"
+#endif
+#ifdef GEARC_HAVE_ANALYSIS
+#include "gear_analysis.h"
+#endif
+#ifdef GEARC_HAVE_HIL
+#include "gear_hil.h"
 #endif
 
 typedef struct mode_entry {
@@ -16,6 +24,11 @@ typedef struct mode_entry {
 static const mode_entry modes[] = {
     {"--batch", GEAR_CLI_BATCH},
     {"--check", GEAR_CLI_CHECK},
+    {"--export-discrete", GEAR_CLI_EXPORT},
+    {"--modes", GEAR_CLI_MODES},
+#ifdef GEARC_HAVE_HIL
+    {"--hil", GEAR_CLI_HIL},
+#endif
 };
 
 int gear_cli_mode_option(const char *a, gear_cli *o)
@@ -38,6 +51,21 @@ typedef struct extra_entry {
 
 static const extra_entry extras[] = {
     {"--stagewise", 0},
+    {"--tick-us", 1},
+    {"--rpm", 1},
+#ifdef GEARC_HAVE_HIL
+    /* the names of gear_hil_option_specs[] (src/hil/gear_hil_options.c) */
+    {"--can", 1},
+    {"--can-base", 1},
+    {"--period-us", 1},
+    {"--lockstep", 0},
+    {"--watchdog-ms", 1},
+    {"--log", 1},
+    {"--duration", 1},
+    {"--rt", 0},
+    {"--rt-priority", 1},
+    {"--spin-us", 1},
+#endif
 };
 
 int gear_cli_extra_option(int argc, char **argv, int *i, gear_cli *o)
@@ -82,9 +110,9 @@ typedef struct solver_entry {
 } solver_entry;
 
 static const solver_entry solvers[] = {
-    {"rk4", gear_solve_rk4, NULL},
+    {"rk4", gear_solve_rk4_fast, NULL},
     {"rk4-stagewise", gear_solve_rk4, NULL},
-    {"exact", NULL, "the exact stepper is not built yet"},
+    {"exact", gear_solve_exact, NULL},
 #ifdef GEARC_HAVE_SUNDIALS
     {"arkode", gear_solve_arkode, NULL},
     {"arkode-implicit", gear_solve_arkode_implicit, NULL},
@@ -120,18 +148,95 @@ gear_solver_fn gear_cli_solver(const char *name, char *msg)
 
 void gear_cli_summary_extra(const gear_run *r, const gear_stats *st)
 {
-    (void)r;
     (void)st;
+#ifdef GEARC_HAVE_ANALYSIS
+    {
+        gear_energy e;
+        if (gear_energy_balance(r, &e) == 0) {
+            gear_energy_print(&e, stderr);
+        } else {
+            fprintf(stderr, "energy balance: the RK4 solution went non-finite\n");
+        }
+    }
+#else
+    (void)r;
+#endif
 }
 
 void gear_cli_check_extra(const gear_run *r)
 {
-    (void)r;
+    gear_fast_check(r, stdout);
 }
+
+/* --export-discrete PARAMS --tick-us N [-o HEADER]: the exact step's
+ * matrices as a C header (gear_solve_fast.h). */
+static int gear_cli_export(const gear_cli *o, const gear_run *r)
+{
+    char msg[GEAR_CASE_MSG], *end;
+    const char *tick = gear_cli_extra(o, "--tick-us");
+    long us;
+    int rc;
+    if (tick == NULL) {
+        fprintf(stderr, "gearc: --export-discrete needs --tick-us N\n");
+        return 2;
+    }
+    errno = 0;
+    us = strtol(tick, &end, 10);
+    if (errno != 0 || end == tick || *end != '\0') {
+        fprintf(stderr, "gearc: --tick-us '%s': not a whole number\n", tick);
+        return 2;
+    }
+    rc = gear_export_discrete(r, us, o->out_path, msg);
+    if (rc != 0) {
+        fprintf(stderr, "gearc: %s\n", msg);
+    }
+    return rc;
+}
+
+#ifdef GEARC_HAVE_HIL
+/* --hil FILE --can SPEC [--lockstep ...]: the HIL loop (src/hil). */
+static int gear_cli_hil(const gear_cli *o, gear_run *r)
+{
+    gear_hil_options h;
+    char msg[256];
+    size_t k;
+    int j;
+    gear_hil_options_default(&h);
+    for (k = 0; k < o->n_extra; ++k) {
+        for (j = 0; gear_hil_option_specs[j].name != NULL; ++j) {
+            if (strcmp(o->extra_name[k], gear_hil_option_specs[j].name) == 0) {
+                break;
+            }
+        }
+        if (gear_hil_option_specs[j].name == NULL) {
+            continue; /* an option of another mode */
+        }
+        if (gear_hil_option_set(&h, o->extra_name[k], o->extra_value[k], msg,
+                                sizeof msg) != 0) {
+            fprintf(stderr, "gearc: %s\n", msg);
+            return 2;
+        }
+    }
+    /* the largest RK4 substep: --dt / the file's dt, 0 = automatic */
+    return gear_hil_run(&h, &r->model, &r->s0, r->c->dt);
+}
+#endif
 
 int gear_cli_run_mode(const gear_cli *o, gear_run *r)
 {
-    (void)r;
+#ifdef GEARC_HAVE_HIL
+    if (o->mode == GEAR_CLI_HIL) {
+        return gear_cli_hil(o, r);
+    }
+#endif
+    if (o->mode == GEAR_CLI_EXPORT) {
+        return gear_cli_export(o, r);
+    }
+#ifdef GEARC_HAVE_ANALYSIS
+    if (o->mode == GEAR_CLI_MODES) {
+        return gear_modes_report(r, gear_cli_extra(o, "--rpm"), stdout);
+    }
+#endif
     fprintf(stderr, "gearc: mode %d is not available in this build\n",
             (int)o->mode);
     return 2;

@@ -7,11 +7,15 @@
 
 #include "gear/gear.h"
 
+#include <math.h>
+
 #if GEAR_REAL_IS_FLOAT
+#define GEAR_FABS(x) fabsf(x)
 #define GEAR_SPLITTER GEAR_R(4097.0)       /* 2^12 + 1 */
 #define GEAR_TWO_PI_HI GEAR_R(6.28318548203)
 #define GEAR_TWO_PI_LO GEAR_R(-1.74845553e-07)
 #else
+#define GEAR_FABS(x) fabs(x)
 #define GEAR_SPLITTER GEAR_R(134217729.0)  /* 2^27 + 1 */
 #define GEAR_TWO_PI_HI GEAR_R(6.283185307179586)
 #define GEAR_TWO_PI_LO GEAR_R(2.4492935982947064e-16)
@@ -48,12 +52,37 @@ static inline void gear_two_prod(gear_real a, gear_real b, gear_real *p,
     *p = prod;
 }
 
+/* p + e = a * b exactly, with a split beforehand as ah + al (ah = a's upper
+ * half, as gear_two_prod splits it): the same result, 4 flops fewer. */
+static inline void gear_two_prod_split(gear_real a, gear_real ah, gear_real al,
+                                       gear_real b, gear_real *p, gear_real *e)
+{
+    const gear_real cb = GEAR_SPLITTER * b;
+    const gear_real bh = cb - (cb - b), bl = b - bh;
+    const gear_real prod = a * b;
+    *e = ((ah * bh - prod) + ah * bl + al * bh) + al * bl;
+    *p = prod;
+}
+
+/* s + e = a + b exactly: gear_fast_two_sum when |a| >= |b| (the usual
+ * case below, and a shorter dependency chain), else gear_two_sum. Both are
+ * error-free, so the result is the same either way. */
+static inline void gear_two_sum_branch(gear_real a, gear_real b, gear_real *s,
+                                       gear_real *e)
+{
+    if (GEAR_FABS(a) >= GEAR_FABS(b)) {
+        gear_fast_two_sum(a, b, s, e);
+    } else {
+        gear_two_sum(a, b, s, e);
+    }
+}
+
 /* theta1 += inc_hi + inc_lo, kept as rev 2pi + x[0] + th1_lo (gear_state). */
 static inline void gear_add_angle(gear_state *s, gear_real inc_hi,
                                   gear_real inc_lo)
 {
     gear_real sum, err;
-    gear_two_sum(s->x[GEAR_X_TH1], inc_hi, &sum, &err);
+    gear_two_sum_branch(s->x[GEAR_X_TH1], inc_hi, &sum, &err);
     gear_fast_two_sum(sum, s->th1_lo + err + inc_lo, &s->x[GEAR_X_TH1],
                       &s->th1_lo);
     while (s->x[GEAR_X_TH1] >= GEAR_TWO_PI_HI) {
@@ -74,7 +103,7 @@ static inline void gear_add_angle(gear_state *s, gear_real inc_hi,
 static inline void gear_add_rate(gear_state *s, gear_real inc)
 {
     gear_real sum, err;
-    gear_two_sum(s->x[GEAR_X_W1], inc, &sum, &err);
+    gear_two_sum_branch(s->x[GEAR_X_W1], inc, &sum, &err);
     gear_fast_two_sum(sum, s->w1_lo + err, &s->x[GEAR_X_W1], &s->w1_lo);
 }
 

@@ -18,10 +18,18 @@
 static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
                                 GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
 
+/* Row order of the step coefficients (gear_discrete_coef): pairs that sit
+ * side by side in the state, then the two rigid-body rows. */
+enum {
+    Q_S1 = 0, Q_D = 1, Q_V1 = 2, Q_VD = 3, Q_S2 = 4, Q_V2 = 5, Q_TH1 = 6,
+    Q_W1 = 7
+};
+static const int RO[GEAR_NX] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_V1,  GEAR_X_VD,
+                                GEAR_X_S2, GEAR_X_V2, GEAR_X_TH1, GEAR_X_W1};
+
 int gear_model_is_linear(const gear_model *m)
 {
-    (void)m;
-    return 1;
+    return !m->mesh.on; /* the nonlinear mesh (gear_mesh.c) is not */
 }
 
 /* ------------------------------------------------ dense double helpers */
@@ -291,36 +299,42 @@ double gear_discrete_spectral_radius(const gear_discrete_matrices *self)
 int gear_discrete_coef_init(gear_discrete_coef *self, const gear_params *p,
                             const gear_discrete_matrices *mats)
 {
-    double rho, J, h;
+    double rho, J, h, k[3];
+    gear_real split;
     int i, j;
     if (self == NULL || p == NULL || mats == NULL) {
         return GEAR_ERR_NULL;
     }
+    memset(self, 0, sizeof *self);
     h = mats->h;
     rho = p->rp / p->rg;
     J = p->Im + p->Ip + (p->Ig + p->IL) * rho * rho;
-    for (i = 0; i < GEAR_NZ; ++i) {
-        for (j = 0; j < GEAR_NZ; ++j) {
-            self->Dz[i][j] = (gear_real)mats->Fm[ZI[i]][ZI[j]];
-        }
-        for (j = 0; j < GEAR_NU; ++j) {
-            self->G0z[i][j] = (gear_real)mats->G0[ZI[i]][j];
-        }
-        for (j = 0; j < 2; ++j) {
-            self->G1z[i][j] = (gear_real)mats->G1[ZI[i]][j];
-            self->G2z[i][j] = (gear_real)mats->G2[ZI[i]][j];
+    /* J th1 = Th + (Ip + rho^2 (Ig + IL)) s1 + rho (Ig + IL)/rg d + rho IL s2,
+     * and the same for w1 with the rates (Th' = L, L' = Tin - rho Tout). */
+    k[0] = (p->Ip + rho * rho * (p->Ig + p->IL)) / J;
+    k[1] = rho * (p->Ig + p->IL) / (p->rg * J);
+    k[2] = rho * p->IL / J;
+    for (j = 0; j < GEAR_NZ; ++j) {
+        for (i = 0; i < GEAR_NZ; ++i) {
+            self->C[j][i] = (gear_real)mats->Fm[RO[i]][ZI[j]];
         }
     }
-    {
-        /* th1 J = Th + (Ip + rho^2 (Ig + IL)) s1 + rho (Ig + IL)/rg d
-         *        + rho IL s2, and the same for w1 with the rates. */
-        const double k[3] = {(p->Ip + rho * rho * (p->Ig + p->IL)) / J,
-                             rho * (p->Ig + p->IL) / (p->rg * J),
-                             rho * p->IL / J};
-        for (i = 0; i < 3; ++i) {
-            self->k[i] = (gear_real)k[i];
-            self->hk[i] = (gear_real)(h * k[i]);
+    for (j = 0; j < GEAR_NZ; ++j) {
+        /* th1 += h w1 - h k.v + k.ds: the rates' gains on row th1 */
+        self->C[j][Q_TH1] = (gear_real)(j >= 3 ? -h * k[j - 3] : 0.0);
+        self->C[j][Q_W1] = GEAR_R(0.0);
+    }
+    for (j = 0; j < 3; ++j) {
+        self->k[j] = (gear_real)k[j];
+    }
+    for (j = 0; j < 7; ++j) {
+        /* input term j: (matrix, column) */
+        const double(*G)[GEAR_NU] = j < 3 ? mats->G0 : (j < 5 ? mats->G1 : mats->G2);
+        const int col = j < 3 ? j : (j - 3) % 2;
+        for (i = 0; i < GEAR_NZ; ++i) {
+            self->Gu[j][i] = (gear_real)G[RO[i]][col];
         }
+        self->Gu[j][Q_TH1] = self->Gu[j][Q_W1] = GEAR_R(0.0);
     }
     self->w_q[0] = (gear_real)(h / J);
     self->w_q[1] = (gear_real)(h / (2.0 * J));
@@ -330,92 +344,119 @@ int gear_discrete_coef_init(gear_discrete_coef *self, const gear_params *p,
     self->th_q[2] = (gear_real)(-h * h / (6.0 * J));
     self->rho = (gear_real)rho;
     gear_split_double(h, &self->h_r, &self->h_lo);
+    split = GEAR_SPLITTER * self->h_r;
+    self->h_hi = split - (split - self->h_r);
+    self->h_tail = self->h_r - self->h_hi;
     return GEAR_OK;
 }
 
 /* --------------------------------------------------------------- steps */
 
-/* Advance s by one step of c given the input terms of the vibration block
- * (iz), of w1 (iw) and of th1 beyond h w1 (ith). */
-static void advance(gear_state *s, const gear_discrete_coef *c,
-                    const gear_real *iz, gear_real iw, gear_real ith)
+/* Advance s by one step of c; u[r] holds the input terms of each state row
+ * (rows of z: the G terms; th1: the torque part beyond h w1; w1: its
+ * increment from the torques). The 8 x 6 product runs over whole columns
+ * (vectorises) with short sums; theta1 and w1 then take the compensated
+ * sums of gear_rk4, with k.(dz) keeping the momentum identities exact. */
+static inline void advance(gear_state *s, const gear_discrete_coef *c,
+                           const gear_real *u)
 {
     gear_real *x = s->x;
     const gear_real w1 = x[GEAR_X_W1];
-    gear_real z[GEAR_NZ], dz[GEAR_NZ], p, e;
-    int i;
-    z[0] = x[GEAR_X_S1];
-    z[1] = x[GEAR_X_D];
-    z[2] = x[GEAR_X_S2];
-    z[3] = x[GEAR_X_V1];
-    z[4] = x[GEAR_X_VD];
-    z[5] = x[GEAR_X_V2];
-    for (i = 0; i < GEAR_NZ; ++i) {
-        const gear_real *r = c->Dz[i];
-        dz[i] = iz[i] + ((r[0] * z[0] + r[1] * z[1]) + (r[2] * z[2] + r[3] * z[3]) +
-                         (r[4] * z[4] + r[5] * z[5]));
+    const gear_real z0 = x[GEAR_X_S1], z1 = x[GEAR_X_D], z2 = x[GEAR_X_S2];
+    const gear_real z3 = x[GEAR_X_V1], z4 = x[GEAR_X_VD], z5 = x[GEAR_X_V2];
+    gear_real dx[GEAR_NX], p, e, inc_th, inc_w;
+    int r;
+    for (r = 0; r < GEAR_NX; ++r) {
+        dx[r] = ((u[r] + c->C[0][r] * z0) + (c->C[1][r] * z1 + c->C[2][r] * z2)) +
+                ((c->C[3][r] * z3 + c->C[4][r] * z4) + c->C[5][r] * z5);
     }
-    x[GEAR_X_S1] = z[0] + dz[0];
-    x[GEAR_X_D] = z[1] + dz[1];
-    x[GEAR_X_S2] = z[2] + dz[2];
-    x[GEAR_X_V1] = z[3] + dz[3];
-    x[GEAR_X_VD] = z[4] + dz[4];
-    x[GEAR_X_V2] = z[5] + dz[5];
-    /* th1 += h w1 + k.ds - h k.v + ith;  w1 += k.dv + iw. */
-    gear_two_prod(c->h_r, w1, &p, &e);
-    gear_add_angle(s, p,
-                   e + c->h_r * s->w1_lo + c->h_lo * w1 +
-                       ((c->k[0] * dz[0] + c->k[1] * dz[1] + c->k[2] * dz[2]) -
-                        (c->hk[0] * z[3] + c->hk[1] * z[4] + c->hk[2] * z[5]) +
-                        ith));
-    gear_add_rate(s, (c->k[0] * dz[3] + c->k[1] * dz[4] + c->k[2] * dz[5]) + iw);
+    {
+        const gear_real n0 = z0 + dx[Q_S1], n1 = z1 + dx[Q_D];
+        const gear_real n2 = z2 + dx[Q_S2], n3 = z3 + dx[Q_V1];
+        const gear_real n4 = z4 + dx[Q_VD], n5 = z5 + dx[Q_V2];
+        x[GEAR_X_S1] = n0;
+        x[GEAR_X_D] = n1;
+        x[GEAR_X_S2] = n2;
+        x[GEAR_X_V1] = n3;
+        x[GEAR_X_VD] = n4;
+        x[GEAR_X_V2] = n5;
+#if GEAR_REAL_IS_FLOAT
+        /* k times the changes as stored (n - z is exact): th1 and w1 stay
+         * Th/J + k.s and L/J + k.v of the stored state also when a change
+         * below half an ulp of z is lost. In float that happens at steady
+         * speed (v1 settles at 2e-5 rad/s while s1 cannot move), and k.dz
+         * would then run th1 off at 1.3e-5 rad/s. */
+        inc_th = (c->k[0] * (n0 - z0) + c->k[1] * (n1 - z1)) +
+                 (c->k[2] * (n2 - z2) + dx[Q_TH1]);
+        inc_w = (c->k[0] * (n3 - z3) + c->k[1] * (n4 - z4)) +
+                (c->k[2] * (n5 - z5) + dx[Q_W1]);
+#else
+        /* In double the same effect is 1e-9 of float's (1e-12 rad in a
+         * minute at 3000 rpm): k.dz, which saves the subtractions. */
+        inc_th = (c->k[0] * dx[Q_S1] + c->k[1] * dx[Q_D]) +
+                 (c->k[2] * dx[Q_S2] + dx[Q_TH1]);
+        inc_w = (c->k[0] * dx[Q_V1] + c->k[1] * dx[Q_VD]) +
+                (c->k[2] * dx[Q_V2] + dx[Q_W1]);
+#endif
+    }
+#if GEAR_REAL_IS_FLOAT
+    /* h w1 exactly (Dekker), with the compensation terms of h and w1: in
+     * float its rounding would otherwise dominate the angle's error. */
+    gear_two_prod_split(c->h_r, c->h_hi, c->h_tail, w1, &p, &e);
+    e = (e + (c->h_r * s->w1_lo + c->h_lo * w1)) + inc_th;
+#else
+    /* In double the rounding of h w1 (1e-16 of the step's increment, as for
+     * the increment's other terms) needs no compensation, and h_lo = 0. */
+    p = c->h_r * w1;
+    e = c->h_r * s->w1_lo + inc_th;
+#endif
+    gear_add_angle(s, p, e);
+    gear_add_rate(s, inc_w);
 }
 
-/* Input terms for samples u0 and the ramp/curvature Delta, delta2. */
-static void advance_inputs(gear_state *s, const gear_discrete_coef *c,
-                           const gear_real u0[2], const gear_real du[2],
-                           const gear_real dd[2])
+/* Input rows for samples u0 and the ramp/curvature Delta, delta2. */
+static void input_rows(const gear_discrete_coef *c, const gear_real u0[2],
+                       const gear_real du[2], const gear_real dd[2],
+                       gear_real *u)
 {
-    gear_real iz[GEAR_NZ];
     const gear_real tau0 = u0[0] - c->rho * u0[1];
     const gear_real tau1 = du[0] - c->rho * du[1];
     const gear_real tau2 = dd[0] - c->rho * dd[1];
-    int i;
-    for (i = 0; i < GEAR_NZ; ++i) {
-        iz[i] = (c->G0z[i][0] * u0[0] + c->G0z[i][1] * u0[1] + c->G0z[i][2]) +
-                (c->G1z[i][0] * du[0] + c->G1z[i][1] * du[1]) +
-                (c->G2z[i][0] * dd[0] + c->G2z[i][1] * dd[1]);
+    int r;
+    for (r = 0; r < GEAR_NX; ++r) {
+        u[r] = ((c->Gu[0][r] * u0[0] + c->Gu[1][r] * u0[1]) + c->Gu[2][r]) +
+               ((c->Gu[3][r] * du[0] + c->Gu[4][r] * du[1]) +
+                (c->Gu[5][r] * dd[0] + c->Gu[6][r] * dd[1]));
     }
-    advance(s, c, iz, c->w_q[0] * tau0 + c->w_q[1] * tau1 + c->w_q[2] * tau2,
-            c->th_q[0] * tau0 + c->th_q[1] * tau1 + c->th_q[2] * tau2);
+    u[Q_TH1] += (c->th_q[0] * tau0 + c->th_q[1] * tau1) + c->th_q[2] * tau2;
+    u[Q_W1] += (c->w_q[0] * tau0 + c->w_q[1] * tau1) + c->w_q[2] * tau2;
 }
 
-/* Refresh the held-input terms when (tin, tout) changed. */
-static void held_terms(gear_discrete *self, gear_real tin, gear_real tout)
+/* The held-input rows for (tin, tout). */
+static void held_refresh(gear_discrete *self, gear_real tin, gear_real tout)
 {
-    const gear_discrete_coef *c = &self->c;
-    gear_real tau;
-    int i;
-    if (self->held_valid && !(tin < self->held_tin || tin > self->held_tin ||
-                              tout < self->held_tout || tout > self->held_tout)) {
-        return;
-    }
-    for (i = 0; i < GEAR_NZ; ++i) {
-        self->held_z[i] = c->G0z[i][0] * tin + c->G0z[i][1] * tout + c->G0z[i][2];
-    }
-    tau = tin - c->rho * tout;
-    self->held_w = c->w_q[0] * tau;
-    self->held_th = c->th_q[0] * tau;
+    const gear_real u0[2] = {tin, tout}, zero[2] = {GEAR_R(0.0), GEAR_R(0.0)};
+    input_rows(&self->c, u0, zero, zero, self->held_u);
     self->held_tin = tin;
     self->held_tout = tout;
     self->held_valid = 1;
+}
+
+/* Refresh them only when (tin, tout) changed. */
+static inline void held_terms(gear_discrete *self, gear_real tin,
+                              gear_real tout)
+{
+    if (!self->held_valid || tin < self->held_tin || tin > self->held_tin ||
+        tout < self->held_tout || tout > self->held_tout) {
+        held_refresh(self, tin, tout);
+    }
 }
 
 void gear_discrete_step_torques(gear_discrete *self, gear_real tin_Nm,
                                 gear_real tout_Nm)
 {
     held_terms(self, tin_Nm, tout_Nm);
-    advance(&self->s, &self->c, self->held_z, self->held_w, self->held_th);
+    advance(&self->s, &self->c, self->held_u);
     ++self->n;
 }
 
@@ -429,6 +470,7 @@ static void profile_step(const gear_model *m, gear_state *s,
     const gear_real h = c->h_r;
     const gear_time t_mid = t + (gear_time)(GEAR_R(0.5) * h);
     gear_real u0[2], u1[2], du[2], dd[2] = {GEAR_R(0.0), GEAR_R(0.0)};
+    gear_real u[GEAR_NX];
     gear_model_torques(m, t, t_mid, &u0[0], &u0[1]);
     gear_model_torques(m, t + (gear_time)h, t_mid, &u1[0], &u1[1]);
     du[0] = u1[0] - u0[0];
@@ -440,7 +482,8 @@ static void profile_step(const gear_model *m, gear_state *s,
         dd[0] = (u0[0] - GEAR_R(2.0) * um[0]) + u1[0];
         dd[1] = (u0[1] - GEAR_R(2.0) * um[1]) + u1[1];
     }
-    advance_inputs(s, c, u0, du, dd);
+    input_rows(c, u0, du, dd, u);
+    advance(s, c, u);
 }
 
 /* A piece of a split step: its own matrices, computed here. */
@@ -454,8 +497,7 @@ static void sub_step(gear_discrete *self, gear_time t, gear_time len)
                                        self->kind) != GEAR_OK) {
         return; /* a piece below gear_real's resolution: nothing to do */
     }
-    gear_discrete_coef_init(&c, self->model->p, &mats);
-    c.h_lo = GEAR_R(0.0); /* as gear_rk4: the piece is len_r */
+    gear_discrete_coef_init(&c, self->model->p, &mats); /* h_lo = 0 */
     profile_step(self->model, &self->s, &c, self->kind, t);
 }
 
@@ -485,15 +527,15 @@ void gear_discrete_inputs_changed(gear_discrete *self)
 void gear_discrete_step(gear_discrete *self)
 {
     const gear_model *m = self->model;
-    gear_time t = gear_discrete_time(self);
-    const gear_time t_end =
-        self->t0 + (gear_time)(self->n + 1u) * (gear_time)self->h;
+    gear_time t, t_end;
     if (m->tin.kind == GEAR_PROFILE_CONST && m->tout.kind == GEAR_PROFILE_CONST) {
         held_terms(self, m->tin.value, m->tout.value);
-        advance(&self->s, &self->c, self->held_z, self->held_w, self->held_th);
+        advance(&self->s, &self->c, self->held_u);
         ++self->n;
         return;
     }
+    t = gear_discrete_time(self);
+    t_end = self->t0 + (gear_time)(self->n + 1u) * (gear_time)self->h;
     if (self->next_corner > t && self->next_corner < t_end) {
         /* Split at each corner inside the step, as gear_rk4_step does. */
         while (self->next_corner > t && self->next_corner < t_end) {

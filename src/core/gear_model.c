@@ -1,6 +1,7 @@
 /* gear_model.c - the physics: equations (1)-(4) of the seed paper in the
  * relative coordinates of gear.h. This file holds the only copy. */
 #include "gear/gear.h"
+#include "gear_mesh_internal.h"
 
 int gear_model_init(gear_model *self, const gear_params *p)
 {
@@ -31,6 +32,7 @@ int gear_model_init(gear_model *self, const gear_params *p)
     gear_profile_const(&self->tout, GEAR_R(0.0));
     gear_stability_figures(p, &self->lambda_max, &self->h_max);
     self->zeta_fast = gear_fast_mode_damping(p, self->lambda_max);
+    gear_mesh_reset(&self->mesh);
     return GEAR_OK;
 }
 
@@ -67,10 +69,14 @@ void gear_model_torques(const gear_model *self, gear_time t, gear_time t_seg,
     *tout_Nm = gear_profile_eval(&self->tout, t, t_seg);
 }
 
-/* Elastic plus damping mesh force on the line of action, N. */
+/* Elastic plus damping mesh force on the line of action, N: the paper's
+ * linear mesh, or the nonlinear one of gear_mesh (gear_mesh.c). */
 static gear_real mesh_force(const gear_model *m, const gear_real *y)
 {
-    return m->kmb * y[GEAR_X_D] + m->qmb * y[GEAR_X_VD];
+    if (!m->mesh.on) {
+        return m->kmb * y[GEAR_X_D] + m->qmb * y[GEAR_X_VD];
+    }
+    return gear_mesh_force_nl(m, y);
 }
 
 gear_real gear_model_mesh_force(const gear_model *self, const gear_real *y)

@@ -2,6 +2,7 @@
  * input-shaft angle and rate carried in compensated (double-length) form. */
 #include "gear/gear.h"
 #include "gear_compensated.h"
+#include "gear_mesh_internal.h"
 
 static const gear_real SIXTH = GEAR_R(0.16666666666666666667);
 
@@ -121,6 +122,10 @@ void gear_rk4_step(gear_rk4 *self)
     gear_time t = gear_rk4_time(self);
     const gear_time t_end =
         self->t0 + (gear_time)(self->n + 1u) * (gear_time)self->h;
+    if (m->mesh.events) {
+        gear_rk4_step_events(self); /* mesh discontinuities: gear_mesh.c */
+        return;
+    }
     if (self->next_corner > t && self->next_corner < t_end) {
         /* Split at each corner inside the step so no stage straddles one. */
         while (self->next_corner > t && self->next_corner < t_end) {

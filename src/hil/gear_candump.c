@@ -57,7 +57,8 @@ static char *dup_str(const char *s)
 {
     size_t n = strlen(s) + 1u;
     char *d = malloc(n);
-    if (d != NULL) memcpy(d, s, n);
+    if (d != NULL)
+        memcpy(d, s, n);
     return d;
 }
 
@@ -80,8 +81,8 @@ int gear_candump_open(gear_candump_log *log, const char *path, char *err,
     memcpy(log->tmp_path + n, ".tmp-XXXXXX", 12u);
     fd = mkstemp(log->tmp_path);
     if (fd < 0 || (log->fh = fdopen(fd, "w")) == NULL) {
-        snprintf(err, errlen, "--log %s: cannot create %s: %s", path, log->tmp_path,
-                 strerror(errno));
+        snprintf(err, errlen, "--log %s: cannot create %s: %s", path,
+                 log->tmp_path, strerror(errno));
         if (fd >= 0) {
             close(fd);
             unlink(log->tmp_path);
@@ -105,9 +106,11 @@ void gear_candump_write_at(gear_candump_log *log, uint64_t sec, uint32_t usec,
 {
     char line[GEAR_CANDUMP_LINE_MAX(32u)];
     size_t n;
-    if (log->fh == NULL || log->failed) return;
+    if (log->fh == NULL || log->failed)
+        return;
     n = gear_candump_format(line, sizeof line, sec, usec, iface, f);
-    if (n == 0u) return; /* iface longer than 32: not produced by gearc */
+    if (n == 0u)
+        return; /* iface longer than 32: not produced by gearc */
     if (fwrite(line, 1u, n, log->fh) != n) {
         log->failed = 1;
         log->err_no = errno;
@@ -121,14 +124,15 @@ void gear_candump_write(gear_candump_log *log, const char *iface,
 {
     struct timespec ts;
     clock_gettime(CLOCK_REALTIME, &ts);
-    gear_candump_write_at(log, (uint64_t)ts.tv_sec, (uint32_t)(ts.tv_nsec / 1000),
-                          iface, f);
+    gear_candump_write_at(log, (uint64_t)ts.tv_sec,
+                          (uint32_t)(ts.tv_nsec / 1000), iface, f);
 }
 
 int gear_candump_close(gear_candump_log *log, char *err, size_t errlen)
 {
     int rc = 0;
-    if (log->fh == NULL) return 0;
+    if (log->fh == NULL)
+        return 0;
     if (fflush(log->fh) != 0 && !log->failed) {
         log->failed = 1;
         log->err_no = errno;
@@ -143,13 +147,13 @@ int gear_candump_close(gear_candump_log *log, char *err, size_t errlen)
     }
     log->fh = NULL;
     if (log->failed) {
-        snprintf(err, errlen, "--log %s: write failed: %s (no log written)", log->path,
-                 strerror(log->err_no));
+        snprintf(err, errlen, "--log %s: write failed: %s (no log written)",
+                 log->path, strerror(log->err_no));
         unlink(log->tmp_path);
         rc = -1;
     } else if (rename(log->tmp_path, log->path) != 0) {
-        snprintf(err, errlen, "--log %s: cannot rename %s into place: %s", log->path,
-                 log->tmp_path, strerror(errno));
+        snprintf(err, errlen, "--log %s: cannot rename %s into place: %s",
+                 log->path, log->tmp_path, strerror(errno));
         unlink(log->tmp_path);
         rc = -1;
     }

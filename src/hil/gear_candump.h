@@ -36,7 +36,7 @@ typedef struct gear_candump_log {
     char *path;     /* final name */
     char *tmp_path; /* name written while open */
     uint64_t lines;
-    int failed;     /* a write failed (errno kept in err_no) */
+    int failed; /* a write failed (errno kept in err_no) */
     int err_no;
 } gear_candump_log;
 

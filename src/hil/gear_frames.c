@@ -24,7 +24,8 @@ static void put_u32(uint8_t *p, uint32_t v)
 
 static int32_t get_s24(const uint8_t *p)
 {
-    uint32_t u = (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
+    uint32_t u =
+        (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
     /* sign-extend without relying on implementation-defined shifts */
     if ((u & 0x800000u) != 0u) {
         return (int32_t)((int32_t)(u & 0x7FFFFFu) - (int32_t)0x800000);
@@ -203,8 +204,8 @@ gear_rx_status gear_cmd_decode(gear_cmd_rx *self, const gear_can_frame *f,
 {
     gear_rx_status st;
     int32_t tin, tout;
-    if ((f->flags & (GEAR_CAN_FLAG_EFF | GEAR_CAN_FLAG_RTR | GEAR_CAN_FLAG_ERR)) !=
-            0u ||
+    if ((f->flags &
+         (GEAR_CAN_FLAG_EFF | GEAR_CAN_FLAG_RTR | GEAR_CAN_FLAG_ERR)) != 0u ||
         f->id != self->base_id + (uint32_t)GEAR_OFS_CMD) {
         return GEAR_RX_UNKNOWN_ID;
     }
@@ -319,7 +320,8 @@ double gear_angle_within(const gear_angle_msg *m)
 
 double gear_angle_join(const gear_angle_msg *m)
 {
-    return (double)m->rev * GEAR_TWO_PI + (double)m->angle_raw * GEAR_ANGLE_SCALE;
+    return (double)m->rev * GEAR_TWO_PI +
+           (double)m->angle_raw * GEAR_ANGLE_SCALE;
 }
 
 void gear_angle_pack(const gear_angle_msg *m, uint8_t data[8])
@@ -379,7 +381,8 @@ void gear_state_frames_pack(const gear_state_msg *m, uint32_t base_id,
     frame_init(&out[0], base_id + (uint32_t)GEAR_OFS_STATUS);
     gear_status_pack(&m->status, out[0].data);
     for (k = 0; k < 4; ++k) {
-        frame_init(&out[1 + k], base_id + (uint32_t)GEAR_OFS_ANGLE1 + (uint32_t)k);
+        frame_init(&out[1 + k],
+                   base_id + (uint32_t)GEAR_OFS_ANGLE1 + (uint32_t)k);
         gear_angle_pack(&m->angle[k], out[1 + k].data);
     }
     frame_init(&out[5], base_id + (uint32_t)GEAR_OFS_RATE12);
@@ -395,16 +398,14 @@ int gear_state_frame_unpack(const gear_can_frame *f, uint32_t base_id,
 {
     uint32_t ofs;
     float a, b;
-    if ((f->flags & (GEAR_CAN_FLAG_EFF | GEAR_CAN_FLAG_RTR | GEAR_CAN_FLAG_ERR)) !=
-            0u ||
+    if ((f->flags &
+         (GEAR_CAN_FLAG_EFF | GEAR_CAN_FLAG_RTR | GEAR_CAN_FLAG_ERR)) != 0u ||
         f->dlc != GEAR_CAN_DLC || f->id < base_id) {
         return -1;
     }
     ofs = f->id - base_id;
     switch (ofs) {
-    case GEAR_OFS_STATUS:
-        gear_status_unpack(f->data, &m->status);
-        break;
+    case GEAR_OFS_STATUS: gear_status_unpack(f->data, &m->status); break;
     case GEAR_OFS_ANGLE1:
     case GEAR_OFS_ANGLE2:
     case GEAR_OFS_ANGLE3:
@@ -426,8 +427,7 @@ int gear_state_frame_unpack(const gear_can_frame *f, uint32_t base_id,
         m->deflection_m = (double)a;
         m->force_N = (double)b;
         break;
-    default:
-        return -1;
+    default: return -1;
     }
     return (int)ofs;
 }

@@ -43,9 +43,9 @@ extern "C" {
 
 /* ------------------------------------------------------------ the bus */
 
-#define GEAR_CAN_DLC 8u             /* every gearc frame has DLC 8 */
+#define GEAR_CAN_DLC 8u              /* every gearc frame has DLC 8 */
 #define GEAR_CAN_BASE_DEFAULT 0x100u /* default base ID */
-#define GEAR_CAN_BASE_MAX 0x7E8u    /* base + 0x17 must stay <= 0x7FF */
+#define GEAR_CAN_BASE_MAX 0x7E8u     /* base + 0x17 must stay <= 0x7FF */
 
 #define GEAR_CAN_FLAG_EFF 0x01u /* 29-bit extended ID */
 #define GEAR_CAN_FLAG_RTR 0x02u /* remote request */
@@ -79,13 +79,13 @@ enum gear_frame_offset {
 /* ------------------------------------------------------------ scaling */
 
 #define GEAR_CMD_DATA_ID 0x47C1u
-#define GEAR_TORQUE_SCALE 0.0001      /* N m per LSB (DBC factor) */
-#define GEAR_TORQUE_MAX_NM 500.0      /* valid |T| <= this */
-#define GEAR_TORQUE_RAW_MAX 5000000L  /* 500 N m in LSB */
+#define GEAR_TORQUE_SCALE 0.0001     /* N m per LSB (DBC factor) */
+#define GEAR_TORQUE_MAX_NM 500.0     /* valid |T| <= this */
+#define GEAR_TORQUE_RAW_MAX 5000000L /* 500 N m in LSB */
 #define GEAR_TORQUE_RAW_POSINF 8388607L
 #define GEAR_TORQUE_RAW_NEGINF (-8388607L)
 #define GEAR_TORQUE_RAW_NAN (-8388607L - 1L)
-#define GEAR_TORQUE_RAW_SAT 8388606L  /* finite values saturate here */
+#define GEAR_TORQUE_RAW_SAT 8388606L /* finite values saturate here */
 
 /* 2 pi / 2^32, exactly the DBC factor (the double nearest to it). */
 #define GEAR_ANGLE_SCALE 1.4629180792671596e-09
@@ -132,10 +132,10 @@ typedef enum gear_rx_status {
     GEAR_RX_UNKNOWN_ID = 1, /* not base+0x00 standard data frame */
     GEAR_RX_BAD_DLC = 2,    /* DLC != 8 */
     GEAR_RX_BAD_CRC = 3,
-    GEAR_RX_REPEATED = 4,   /* counter delta 0 */
-    GEAR_RX_SKIPPED = 5,    /* counter delta > 1 (resynchronises) */
-    GEAR_RX_NONFINITE = 6,  /* a NaN/inf sentinel */
-    GEAR_RX_RANGE = 7,      /* |T| > 500 N m */
+    GEAR_RX_REPEATED = 4,  /* counter delta 0 */
+    GEAR_RX_SKIPPED = 5,   /* counter delta > 1 (resynchronises) */
+    GEAR_RX_NONFINITE = 6, /* a NaN/inf sentinel */
+    GEAR_RX_RANGE = 7,     /* |T| > 500 N m */
     GEAR_RX_KIND_COUNT = 8
 } gear_rx_status;
 
@@ -181,7 +181,7 @@ gear_rx_status gear_cmd_decode(gear_cmd_rx *self, const gear_can_frame *f,
 #define GEAR_STATUS_OVERRUN 0x02u     /* a deadline missed since last */
 #define GEAR_STATUS_FRAME_ERROR 0x04u /* a bad frame since last */
 #define GEAR_STATUS_LOCKSTEP 0x08u
-#define GEAR_STATUS_RT 0x10u          /* SCHED_FIFO in effect */
+#define GEAR_STATUS_RT 0x10u /* SCHED_FIFO in effect */
 #define GEAR_STATUS_FLAGS_MASK 0x1Fu
 
 typedef struct gear_status_msg {
@@ -214,7 +214,8 @@ void gear_angle_split(double theta_rad, gear_angle_msg *out);
 
 /* From the DBC signal values: raw = rint(angle_rad / scale) clamped to
  * [0, 2^32 - 1] (as cantools encodes Theta*_Angle), rev as given. */
-void gear_angle_from_signals(double angle_rad, int32_t rev, gear_angle_msg *out);
+void gear_angle_from_signals(double angle_rad, int32_t rev,
+                             gear_angle_msg *out);
 
 /* Angle within the revolution, rad: raw * scale. */
 double gear_angle_within(const gear_angle_msg *m);
@@ -237,8 +238,8 @@ void gear_f32x2_unpack(const uint8_t data[8], float *a, float *b);
 /* Everything the simulator reports in one tick. */
 typedef struct gear_state_msg {
     gear_status_msg status;
-    gear_angle_msg angle[4];  /* bodies 1..4 */
-    double omega_rad_s[4];    /* bodies 1..4 */
+    gear_angle_msg angle[4]; /* bodies 1..4 */
+    double omega_rad_s[4];   /* bodies 1..4 */
     double deflection_m;
     double force_N;
 } gear_state_msg;

@@ -38,27 +38,31 @@
 #include <stdio.h>
 
 #include "gear/gear.h"
+#include "gear_frames.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 typedef struct gear_hil_options {
-    const char *can;       /* transport spec, required: "socketcan:IFACE" or
-                              "socketcand:HOST:PORT" (PORT 0: any free one) */
-    uint32_t base_id;      /* CAN base ID, default 0x100, <= 0x7E8 */
-    uint32_t period_us;    /* tick period, default 1000, 10..1000000 */
-    int lockstep;          /* one tick per valid command, no clock */
-    uint32_t watchdog_ms;  /* default 50; 0 disables (free-running only) */
-    const char *log_path;  /* candump -L log of every frame in and out, or
-                              NULL; written to FILE.tmp-* and renamed at the
-                              end */
-    double duration_s;     /* stop after round(duration / period) ticks;
-                              0 = until SIGINT/SIGTERM */
-    int rt;                /* ask for SCHED_FIFO + mlockall; report if not */
-    int rt_priority;       /* SCHED_FIFO priority, default 50 */
-    FILE *report;          /* statistics and notices; NULL = stderr */
-    int quiet;             /* no startup line */
+    const char *can;      /* transport spec, required: "socketcan:IFACE" or
+                             "socketcand:HOST:PORT" (PORT 0: any free one) */
+    uint32_t base_id;     /* CAN base ID, default 0x100, <= 0x7E8 */
+    uint32_t period_us;   /* tick period, default 1000, 10..1000000 */
+    int lockstep;         /* one tick per valid command, no clock */
+    uint32_t watchdog_ms; /* default 50; 0 disables (free-running only) */
+    const char *log_path; /* candump -L log of every frame in and out, or
+                             NULL; written to FILE.tmp-* and renamed at the
+                             end */
+    double duration_s;    /* stop after round(duration / period) ticks;
+                             0 = until SIGINT/SIGTERM */
+    int rt;               /* ask for SCHED_FIFO + mlockall; report if not */
+    int rt_priority;      /* SCHED_FIFO priority, default 50 */
+    uint32_t spin_us;     /* wake this long before each deadline and spin
+                             to it (trades CPU for wake-up jitter); default
+                             0, must be below the period */
+    FILE *report;         /* statistics and notices; NULL = stderr */
+    int quiet;            /* no startup line */
 } gear_hil_options;
 
 /* Defaults as above (can = NULL: the caller must set it). */
@@ -76,8 +80,8 @@ extern const gear_hil_option_spec gear_hil_option_specs[];
 /* Apply one option (name as in gear_hil_option_specs, value NULL or "" for
  * flags) to *o; value strings are kept by pointer. 0, or -1 with a message
  * ("--period-us 'x': ...") in msg (msglen bytes): exit 2. */
-int gear_hil_option_set(gear_hil_options *o, const char *name, const char *value,
-                        char *msg, size_t msglen);
+int gear_hil_option_set(gear_hil_options *o, const char *name,
+                        const char *value, char *msg, size_t msglen);
 
 /* Run the HIL loop until the duration or a signal; prints the statistics
  * to opt->report. The model's profiles are replaced by constant torques
@@ -93,6 +97,13 @@ int gear_hil_option_set(gear_hil_options *o, const char *name, const char *value
  * state went non-finite, transport failure, log write failure. */
 int gear_hil_run(const gear_hil_options *opt, gear_model *model,
                  const gear_state *s0, double h_substep);
+
+/* The physical part of a tick's state frames (angles, rates, mesh) from a
+ * core state: body 1's angle from its revolution count and angle within
+ * one revolution, bodies 2-4 from gear_state_absolute; the status part of
+ * *m is left alone. What the loop sends, for tests and other rigs. */
+void gear_hil_fill_state(gear_state_msg *m, const gear_state *s,
+                         const gear_model *model);
 
 #ifdef __cplusplus
 }

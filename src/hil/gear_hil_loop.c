@@ -63,7 +63,8 @@ static int hist_init(hist *h)
 {
     memset(h, 0, sizeof *h);
     h->bin = calloc(HIST_BINS, sizeof *h->bin);
-    if (h->bin == NULL) return -1;
+    if (h->bin == NULL)
+        return -1;
     memset(h->bin, 0, HIST_BINS * sizeof *h->bin); /* fault the pages in now */
     return 0;
 }
@@ -71,7 +72,8 @@ static int hist_init(hist *h)
 static void hist_add(hist *h, int64_t ns)
 {
     int64_t b;
-    if (ns < 0) ns = 0;
+    if (ns < 0)
+        ns = 0;
     b = ns / HIST_BIN_NS;
     if (b >= HIST_BINS) {
         h->over++;
@@ -79,7 +81,8 @@ static void hist_add(hist *h, int64_t ns)
         h->bin[b]++;
     }
     h->n++;
-    if (ns > h->max_ns) h->max_ns = ns;
+    if (ns > h->max_ns)
+        h->max_ns = ns;
 }
 
 /* Quantile in microseconds (upper edge of the bin holding it). */
@@ -87,9 +90,11 @@ static double hist_q_us(const hist *h, double q)
 {
     uint64_t target, acc = 0;
     int64_t b;
-    if (h->n == 0) return 0.0;
+    if (h->n == 0)
+        return 0.0;
     target = (uint64_t)ceil(q * (double)h->n);
-    if (target < 1) target = 1;
+    if (target < 1)
+        target = 1;
     for (b = 0; b < HIST_BINS; ++b) {
         acc += h->bin[b];
         if (acc >= target) {
@@ -144,7 +149,8 @@ typedef struct hil {
 
 static void log_frame(hil *H, const gear_can_frame *f)
 {
-    if (H->logging) gear_candump_write(&H->log, H->tr->iface, f);
+    if (H->logging)
+        gear_candump_write(&H->log, H->tr->iface, f);
 }
 
 static gear_rx_status take_frame(hil *H, const gear_can_frame *f, int64_t now)
@@ -176,26 +182,16 @@ static gear_rx_status take_frame(hil *H, const gear_can_frame *f, int64_t now)
     return st;
 }
 
-static void build_state(hil *H, gear_state_msg *m)
+void gear_hil_fill_state(gear_state_msg *m, const gear_state *s,
+                         const gear_model *model)
 {
-    const gear_state *s = &H->rk.s;
     double theta[4], omega[4];
     int k;
-    gear_state_absolute(s, H->model, theta, omega);
-    memset(m, 0, sizeof *m);
-    m->status.tick = (uint32_t)(H->ticks & 0xFFFFFFFFu);
-    m->status.echo_counter = H->echo;
-    m->status.cmd_seen = (uint8_t)(H->cmd_seen ? 1 : 0);
-    m->status.flags = (uint8_t)((H->tripped ? GEAR_STATUS_WATCHDOG : 0u) |
-                                (H->pending_overrun ? GEAR_STATUS_OVERRUN : 0u) |
-                                (H->pending_frame_error ? GEAR_STATUS_FRAME_ERROR : 0u) |
-                                (H->opt->lockstep ? GEAR_STATUS_LOCKSTEP : 0u) |
-                                (H->rt_active ? GEAR_STATUS_RT : 0u));
-    m->status.bad_frames = (uint8_t)(H->bad_total & 0xFFu);
-    m->status.overruns = (uint8_t)(H->overruns & 0xFFu);
+    gear_state_absolute(s, model, theta, omega);
     /* body 1 from its revolution count and the angle within one (exact at
      * any speed); the others from their absolute angles */
-    gear_angle_split_rev(s->rev, (double)s->x[GEAR_X_TH1] + (double)s->th1_lo, &m->angle[0]);
+    gear_angle_split_rev(s->rev, (double)s->x[GEAR_X_TH1] + (double)s->th1_lo,
+                         &m->angle[0]);
     for (k = 1; k < 4; ++k) {
         gear_angle_split(theta[k], &m->angle[k]);
     }
@@ -203,7 +199,24 @@ static void build_state(hil *H, gear_state_msg *m)
         m->omega_rad_s[k] = omega[k];
     }
     m->deflection_m = (double)s->x[GEAR_X_D];
-    m->force_N = (double)gear_model_mesh_force(H->model, s->x);
+    m->force_N = (double)gear_model_mesh_force(model, s->x);
+}
+
+static void build_state(hil *H, gear_state_msg *m)
+{
+    memset(m, 0, sizeof *m);
+    m->status.tick = (uint32_t)(H->ticks & 0xFFFFFFFFu);
+    m->status.echo_counter = H->echo;
+    m->status.cmd_seen = (uint8_t)(H->cmd_seen ? 1 : 0);
+    m->status.flags =
+        (uint8_t)((H->tripped ? GEAR_STATUS_WATCHDOG : 0u) |
+                  (H->pending_overrun ? GEAR_STATUS_OVERRUN : 0u) |
+                  (H->pending_frame_error ? GEAR_STATUS_FRAME_ERROR : 0u) |
+                  (H->opt->lockstep ? GEAR_STATUS_LOCKSTEP : 0u) |
+                  (H->rt_active ? GEAR_STATUS_RT : 0u));
+    m->status.bad_frames = (uint8_t)(H->bad_total & 0xFFu);
+    m->status.overruns = (uint8_t)(H->overruns & 0xFFu);
+    gear_hil_fill_state(m, &H->rk.s, H->model);
 }
 
 /* Advance one tick with the current torques and send its state. */
@@ -221,7 +234,8 @@ static int do_tick(hil *H)
         gear_rk4_step(&H->rk);
     }
     H->ticks++;
-    if (H->tripped) H->wd_ticks++;
+    if (H->tripped)
+        H->wd_ticks++;
     if (!gear_state_finite(&H->rk.s)) {
         H->diverged = 1;
         return -1;
@@ -232,7 +246,8 @@ static int do_tick(hil *H)
     gear_state_frames_pack(&m, H->opt->base_id, fr);
     for (k = 0; k < GEAR_STATE_FRAME_COUNT; ++k) {
         int r = gear_transport_send(H->tr, &fr[k]);
-        if (r < 0) return -2;
+        if (r < 0)
+            return -2;
         if (r == 0) {
             H->frames_out++;
             log_frame(H, &fr[k]);
@@ -240,7 +255,8 @@ static int do_tick(hil *H)
             H->frames_dropped++;
         }
     }
-    if (gear_transport_flush(H->tr) < 0) return -2;
+    if (gear_transport_flush(H->tr) < 0)
+        return -2;
     return 0;
 }
 
@@ -251,16 +267,21 @@ static void try_rt(hil *H)
     sp.sched_priority = H->opt->rt_priority > 0 ? H->opt->rt_priority : 50;
     if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
         H->rt_active = 1;
-        fprintf(H->rep, "gearc --hil: --rt: SCHED_FIFO priority %d\n", sp.sched_priority);
+        fprintf(H->rep, "gearc --hil: --rt: SCHED_FIFO priority %d\n",
+                sp.sched_priority);
     } else {
-        fprintf(H->rep, "gearc --hil: --rt: SCHED_FIFO not permitted (%s); running at "
-                "normal priority\n", strerror(errno));
+        fprintf(H->rep,
+                "gearc --hil: --rt: SCHED_FIFO not permitted (%s); running at "
+                "normal priority\n",
+                strerror(errno));
     }
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
         fprintf(H->rep, "gearc --hil: --rt: memory locked (mlockall)\n");
     } else {
-        fprintf(H->rep, "gearc --hil: --rt: mlockall not permitted (%s); pages may "
-                "fault\n", strerror(errno));
+        fprintf(H->rep,
+                "gearc --hil: --rt: mlockall not permitted (%s); pages may "
+                "fault\n",
+                strerror(errno));
     }
 }
 
@@ -284,7 +305,8 @@ static int run_lockstep(hil *H, uint64_t limit)
             continue;
         }
         r = gear_transport_recv(H->tr, &f);
-        if (r < 0) return -2;
+        if (r < 0)
+            return -2;
         if (r == 0) {
             wait_io(H, 100);
             continue;
@@ -292,7 +314,8 @@ static int run_lockstep(hil *H, uint64_t limit)
         t0 = mono_ns();
         if (take_frame(H, &f, t0) == GEAR_RX_OK) {
             r = do_tick(H);
-            if (r < 0) return r;
+            if (r < 0)
+                return r;
             t1 = mono_ns();
             hist_add(&H->compute, t1 - t0);
         }
@@ -304,36 +327,49 @@ static int run_free(hil *H, uint64_t limit)
 {
     const int64_t period = (int64_t)H->opt->period_us * 1000;
     const int64_t wd = (int64_t)H->opt->watchdog_ms * 1000000;
+    const int64_t spin = (int64_t)H->opt->spin_us * 1000;
     int64_t next = mono_ns() + period;
     gear_can_frame f;
     H->tripped = H->opt->watchdog_ms > 0; /* until the first command */
     while (!stop_signal && (limit == 0 || H->ticks < limit)) {
-        struct timespec ts = ns_to_ts(next);
+        struct timespec ts = ns_to_ts(next - spin);
         int64_t wake, budget_end, end;
         int n = 0, r;
         int rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL);
-        if (rc == EINTR) continue;
+        if (rc == EINTR)
+            continue;
         wake = mono_ns();
+        while (wake < next) { /* --spin-us: the last stretch awake */
+            wake = mono_ns();
+        }
         hist_add(&H->jitter, wake - next);
         budget_end = wake + period / 4;
         for (;;) {
             r = gear_transport_recv(H->tr, &f);
-            if (r < 0) return -2;
-            if (r == 0) break;
+            if (r < 0)
+                return -2;
+            if (r == 0)
+                break;
             (void)take_frame(H, &f, mono_ns());
-            if ((++n & 15) == 0 && mono_ns() > budget_end) break;
+            if ((++n & 15) == 0 && mono_ns() > budget_end)
+                break;
         }
         if (wd > 0) {
             int64_t now = mono_ns();
             if (!H->tripped && (!H->cmd_seen || now - H->last_valid_ns > wd)) {
                 H->tripped = 1;
                 H->wd_trips++;
-            } else if (H->tripped && H->cmd_seen && now - H->last_valid_ns <= wd) {
+                /* a rig that comes back (restarted, reconnected) may start
+                 * a new counter sequence: take its first counter as is */
+                gear_cmd_rx_resync(&H->rx);
+            } else if (H->tripped && H->cmd_seen &&
+                       now - H->last_valid_ns <= wd) {
                 H->tripped = 0;
             }
         }
         r = do_tick(H);
-        if (r < 0) return r;
+        if (r < 0)
+            return r;
         end = mono_ns();
         hist_add(&H->compute, end - wake);
         next += period;
@@ -357,13 +393,16 @@ static void print_stats(hil *H, const char *why, double wall_s)
     double period_s = (double)H->opt->period_us * 1e-6;
     fprintf(o, "gearc --hil: stopped (%s)\n", why);
     fprintf(o, "  transport       %s\n", H->tr->describe);
-    fprintf(o, "  mode            %s, period %u us, %llu RK4 substeps of %.6g s per tick\n",
-            H->opt->lockstep ? "lockstep" : "free-running", (unsigned)H->opt->period_us,
-            (unsigned long long)H->nsub, H->h);
+    fprintf(o,
+            "  mode            %s, period %u us, %llu RK4 substeps of %.6g s "
+            "per tick\n",
+            H->opt->lockstep ? "lockstep" : "free-running",
+            (unsigned)H->opt->period_us, (unsigned long long)H->nsub, H->h);
     fprintf(o, "  ticks           %llu (%.6g s simulated, %.3f s wall)\n",
             (unsigned long long)H->ticks, (double)H->ticks * period_s, wall_s);
     fprintf(o, "  overruns        %llu (missed deadlines %llu)\n",
-            (unsigned long long)H->overruns, (unsigned long long)H->missed_deadlines);
+            (unsigned long long)H->overruns,
+            (unsigned long long)H->missed_deadlines);
     fprintf(o, "  compute/tick    p50 %.1f us, p99 %.1f us, max %.1f us\n",
             hist_q_us(&H->compute, 0.5), hist_q_us(&H->compute, 0.99),
             (double)H->compute.max_ns * 1e-3);
@@ -375,55 +414,73 @@ static void print_stats(hil *H, const char *why, double wall_s)
     fprintf(o, "  frames in       %llu (valid %llu, bad %llu)\n",
             (unsigned long long)H->frames_in, (unsigned long long)H->frames_ok,
             (unsigned long long)H->bad_total);
-    fprintf(o, "  frames out      %llu (dropped %llu)\n", (unsigned long long)H->frames_out,
+    fprintf(o, "  frames out      %llu (dropped %llu)\n",
+            (unsigned long long)H->frames_out,
             (unsigned long long)H->frames_dropped);
     fprintf(o, "  bad frames     ");
     for (k = 1; k < GEAR_RX_KIND_COUNT; ++k) {
-        fprintf(o, " %s %llu%s", gear_rx_status_name(k), (unsigned long long)H->bad[k],
+        fprintf(o, " %s %llu%s", gear_rx_status_name(k),
+                (unsigned long long)H->bad[k],
                 k + 1 < GEAR_RX_KIND_COUNT ? "," : "\n");
     }
-    fprintf(o, "  watchdog        %u ms, trips %llu, ticks at zero torque %llu\n",
+    fprintf(o,
+            "  watchdog        %u ms, trips %llu, ticks at zero torque %llu\n",
             (unsigned)H->opt->watchdog_ms, (unsigned long long)H->wd_trips,
             (unsigned long long)H->wd_ticks);
     if (strcmp(H->tr->kind, "socketcand") == 0) {
-        fprintf(o, "  socketcand      clients %llu, refused %llu, disconnects %llu, "
-                "handshake timeouts %llu, protocol errors %llu, garbage bytes %llu\n",
-                (unsigned long long)ts->clients_accepted,
-                (unsigned long long)ts->clients_refused,
-                (unsigned long long)ts->disconnects,
-                (unsigned long long)ts->handshake_timeouts,
-                (unsigned long long)ts->proto_errors,
-                (unsigned long long)ts->garbage_bytes);
+        fprintf(
+            o,
+            "  socketcand      clients %llu, refused %llu, disconnects %llu, "
+            "handshake timeouts %llu, protocol errors %llu, garbage bytes "
+            "%llu\n",
+            (unsigned long long)ts->clients_accepted,
+            (unsigned long long)ts->clients_refused,
+            (unsigned long long)ts->disconnects,
+            (unsigned long long)ts->handshake_timeouts,
+            (unsigned long long)ts->proto_errors,
+            (unsigned long long)ts->garbage_bytes);
     } else {
         fprintf(o, "  socketcan       rx errors %llu, tx dropped %llu\n",
-                (unsigned long long)ts->rx_errors, (unsigned long long)ts->tx_dropped);
+                (unsigned long long)ts->rx_errors,
+                (unsigned long long)ts->tx_dropped);
     }
     /* one machine-readable line */
-    fprintf(o, "gearc-hil-stats: {\"ticks\": %llu, \"overruns\": %llu, \"missed_deadlines\": %llu, "
-            "\"compute_us\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}, "
-            "\"jitter_us\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}, "
-            "\"frames_in\": %llu, \"frames_valid\": %llu, \"frames_out\": %llu, "
-            "\"frames_dropped\": %llu, \"bad\": {",
-            (unsigned long long)H->ticks, (unsigned long long)H->overruns,
-            (unsigned long long)H->missed_deadlines, hist_q_us(&H->compute, 0.5),
-            hist_q_us(&H->compute, 0.99), (double)H->compute.max_ns * 1e-3,
-            hist_q_us(&H->jitter, 0.5), hist_q_us(&H->jitter, 0.99),
-            (double)H->jitter.max_ns * 1e-3, (unsigned long long)H->frames_in,
-            (unsigned long long)H->frames_ok, (unsigned long long)H->frames_out,
-            (unsigned long long)H->frames_dropped);
+    fprintf(
+        o,
+        "gearc-hil-stats: {\"ticks\": %llu, \"overruns\": %llu, "
+        "\"missed_deadlines\": %llu, "
+        "\"compute_us\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}, "
+        "\"jitter_us\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}, "
+        "\"frames_in\": %llu, \"frames_valid\": %llu, \"frames_out\": %llu, "
+        "\"frames_dropped\": %llu, \"bad\": {",
+        (unsigned long long)H->ticks, (unsigned long long)H->overruns,
+        (unsigned long long)H->missed_deadlines, hist_q_us(&H->compute, 0.5),
+        hist_q_us(&H->compute, 0.99), (double)H->compute.max_ns * 1e-3,
+        hist_q_us(&H->jitter, 0.5), hist_q_us(&H->jitter, 0.99),
+        (double)H->jitter.max_ns * 1e-3, (unsigned long long)H->frames_in,
+        (unsigned long long)H->frames_ok, (unsigned long long)H->frames_out,
+        (unsigned long long)H->frames_dropped);
     for (k = 1; k < GEAR_RX_KIND_COUNT; ++k) {
-        fprintf(o, "\"%s\": %llu%s", gear_rx_status_name(k), (unsigned long long)H->bad[k],
+        fprintf(o, "\"%s\": %llu%s", gear_rx_status_name(k),
+                (unsigned long long)H->bad[k],
                 k + 1 < GEAR_RX_KIND_COUNT ? ", " : "}, ");
     }
-    fprintf(o, "\"watchdog_trips\": %llu, \"watchdog_ticks\": %llu, \"clients\": %llu, "
-            "\"refused\": %llu, \"disconnects\": %llu, \"protocol_errors\": %llu, "
-            "\"garbage_bytes\": %llu, \"tx_dropped\": %llu, \"rt\": %d, \"wall_s\": %.3f, "
-            "\"substeps\": %llu, \"h\": %.17g}\n",
-            (unsigned long long)H->wd_trips, (unsigned long long)H->wd_ticks,
-            (unsigned long long)ts->clients_accepted, (unsigned long long)ts->clients_refused,
-            (unsigned long long)ts->disconnects, (unsigned long long)ts->proto_errors,
-            (unsigned long long)ts->garbage_bytes, (unsigned long long)ts->tx_dropped,
-            H->rt_active, wall_s, (unsigned long long)H->nsub, H->h);
+    fprintf(
+        o,
+        "\"watchdog_trips\": %llu, \"watchdog_ticks\": %llu, \"clients\": "
+        "%llu, "
+        "\"refused\": %llu, \"disconnects\": %llu, \"protocol_errors\": %llu, "
+        "\"garbage_bytes\": %llu, \"tx_dropped\": %llu, \"rt\": %d, "
+        "\"wall_s\": %.3f, "
+        "\"substeps\": %llu, \"h\": %.17g}\n",
+        (unsigned long long)H->wd_trips, (unsigned long long)H->wd_ticks,
+        (unsigned long long)ts->clients_accepted,
+        (unsigned long long)ts->clients_refused,
+        (unsigned long long)ts->disconnects,
+        (unsigned long long)ts->proto_errors,
+        (unsigned long long)ts->garbage_bytes,
+        (unsigned long long)ts->tx_dropped, H->rt_active, wall_s,
+        (unsigned long long)H->nsub, H->h);
     fflush(o);
 }
 
@@ -450,17 +507,26 @@ int gear_hil_run(const gear_hil_options *opt, gear_model *model,
     const char *why;
 
     if (opt->can == NULL || *opt->can == '\0') {
-        fprintf(rep, "gearc: --hil needs --can socketcan:IFACE or --can socketcand:HOST:PORT\n");
+        fprintf(rep, "gearc: --hil needs --can socketcan:IFACE or --can "
+                     "socketcand:HOST:PORT\n");
         return 2;
     }
     if (opt->base_id > GEAR_CAN_BASE_MAX) {
-        fprintf(rep, "gearc: --can-base 0x%X: must be at most 0x%X (base + 0x17 is an "
-                "11-bit ID)\n", (unsigned)opt->base_id, GEAR_CAN_BASE_MAX);
+        fprintf(
+            rep,
+            "gearc: --can-base 0x%X: must be at most 0x%X (base + 0x17 is an "
+            "11-bit ID)\n",
+            (unsigned)opt->base_id, GEAR_CAN_BASE_MAX);
         return 2;
     }
     if (opt->period_us < 10u || opt->period_us > 1000000u) {
         fprintf(rep, "gearc: --period-us %u: must lie in 10..1000000\n",
                 (unsigned)opt->period_us);
+        return 2;
+    }
+    if (opt->spin_us >= opt->period_us) {
+        fprintf(rep, "gearc: --spin-us %u: must be below the period (%u us)\n",
+                (unsigned)opt->spin_us, (unsigned)opt->period_us);
         return 2;
     }
     if (!(opt->duration_s >= 0.0) || !isfinite(opt->duration_s)) {
@@ -473,13 +539,15 @@ int gear_hil_run(const gear_hil_options *opt, gear_model *model,
     }
     nsub_d = ceil(period_s / h_substep * (1.0 - 1e-12));
     if (!(nsub_d >= 1.0) || nsub_d > 1e7) {
-        fprintf(rep, "gearc: --hil: substep %.6g s does not fit the period %.6g s\n",
+        fprintf(rep,
+                "gearc: --hil: substep %.6g s does not fit the period %.6g s\n",
                 h_substep, period_s);
         return 2;
     }
     if (opt->duration_s > 0.0) {
         limit = (uint64_t)llround(opt->duration_s / period_s);
-        if (limit == 0) limit = 1;
+        if (limit == 0)
+            limit = 1;
     }
 
     H = calloc(1u, sizeof *H);
@@ -494,8 +562,9 @@ int gear_hil_run(const gear_hil_options *opt, gear_model *model,
     H->h = period_s / nsub_d;
     err_rk = gear_rk4_init(&H->rk, model, s0, H->h, 0.0);
     if (err_rk != GEAR_OK) {
-        fprintf(rep, "gearc: --hil: RK4 step %.6g s: %s (stability limit %.6g s)\n", H->h,
-                gear_strerror(err_rk), model->h_max);
+        fprintf(rep,
+                "gearc: --hil: RK4 step %.6g s: %s (stability limit %.6g s)\n",
+                H->h, gear_strerror(err_rk), model->h_max);
         free(H);
         return 2;
     }
@@ -538,11 +607,15 @@ int gear_hil_run(const gear_hil_options *opt, gear_model *model,
     sigaction(SIGPIPE, &sa, &old_pipe);
 
 #if defined(__linux__) && defined(PR_SET_TIMERSLACK)
-    (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL); /* wake on time, not +50 us */
+    (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL,
+                0UL); /* wake on time, not +50 us */
 #endif
-    if (opt->rt) try_rt(H);
+    if (opt->rt)
+        try_rt(H);
     if (!opt->quiet) {
-        fprintf(rep, "gearc --hil: %s; %s, period %u us, %llu RK4 substeps of h = %.17g s; "
+        fprintf(rep,
+                "gearc --hil: %s; %s, period %u us, %llu RK4 substeps of h = "
+                "%.17g s; "
                 "base ID 0x%03X; watchdog %u ms%s%s\n",
                 H->tr->describe, opt->lockstep ? "lockstep" : "free-running",
                 (unsigned)opt->period_us, (unsigned long long)H->nsub, H->h,
@@ -554,7 +627,9 @@ int gear_hil_run(const gear_hil_options *opt, gear_model *model,
     t_start = mono_ns();
     r = opt->lockstep ? run_lockstep(H, limit) : run_free(H, limit);
     if (r == -1) {
-        fprintf(rep, "gearc --hil: the state went non-finite at tick %llu (t = %.6g s)\n",
+        fprintf(rep,
+                "gearc --hil: the state went non-finite at tick %llu (t = %.6g "
+                "s)\n",
                 (unsigned long long)H->ticks, (double)H->ticks * period_s);
         rc = 1;
         why = "diverged";

@@ -47,16 +47,17 @@ typedef enum gear_scd_kind {
     GEAR_SCD_OPEN = 2,      /* < open NAME >: msg->name */
     GEAR_SCD_RAWMODE = 3,   /* < rawmode > */
     GEAR_SCD_ECHO = 4,      /* < echo > */
-    GEAR_SCD_OTHER = 5,     /* well-formed < WORD ... > we do not serve: msg->word */
-    GEAR_SCD_BAD = 6,       /* a delimited message with a syntax error */
-    GEAR_SCD_GARBAGE = 7    /* bytes outside < >, or a message over the limit */
+    GEAR_SCD_OTHER =
+        5,            /* well-formed < WORD ... > we do not serve: msg->word */
+    GEAR_SCD_BAD = 6, /* a delimited message with a syntax error */
+    GEAR_SCD_GARBAGE = 7 /* bytes outside < >, or a message over the limit */
 } gear_scd_kind;
 
 typedef struct gear_scd_msg {
     gear_scd_kind kind;
-    gear_can_frame frame;                /* SEND */
-    char name[GEAR_SCD_NAME_MAX + 1];    /* OPEN */
-    char word[16];                       /* OTHER (truncated) */
+    gear_can_frame frame;             /* SEND */
+    char name[GEAR_SCD_NAME_MAX + 1]; /* OPEN */
+    char word[16];                    /* OTHER (truncated) */
 } gear_scd_msg;
 
 /* Parse the next message at the start of buf[0..len).

@@ -11,9 +11,11 @@ static int parse_port(const char *s, unsigned *port)
 {
     char *end;
     unsigned long v;
-    if (*s == '\0') return -1;
+    if (*s == '\0')
+        return -1;
     v = strtoul(s, &end, 10);
-    if (*end != '\0' || v > 65535ul || s[0] == '-' || s[0] == '+') return -1;
+    if (*end != '\0' || v > 65535ul || s[0] == '-' || s[0] == '+')
+        return -1;
     *port = (unsigned)v;
     return 0;
 }
@@ -25,8 +27,10 @@ int gear_transport_open(gear_transport **out, const char *spec, char *err,
     if (strncmp(spec, "socketcan:", 10) == 0) {
         const char *iface = spec + 10;
         if (*iface == '\0' || strlen(iface) > 15u) {
-            snprintf(err, errlen, "--can %s: socketcan needs an interface name of 1-15 "
-                     "characters, e.g. socketcan:vcan0", spec);
+            snprintf(err, errlen,
+                     "--can %s: socketcan needs an interface name of 1-15 "
+                     "characters, e.g. socketcan:vcan0",
+                     spec);
             return -2;
         }
         return gear_transport_socketcan_open(out, iface, err, errlen);
@@ -54,14 +58,19 @@ int gear_transport_open(gear_transport **out, const char *spec, char *err,
             }
         }
         if (parse_port(colon + 1, &port) != 0) {
-            snprintf(err, errlen, "--can %s: expected socketcand:HOST:PORT with PORT in "
-                     "0..65535 (0 = any free port), e.g. socketcand:127.0.0.1:29536", spec);
+            snprintf(
+                err, errlen,
+                "--can %s: expected socketcand:HOST:PORT with PORT in "
+                "0..65535 (0 = any free port), e.g. socketcand:127.0.0.1:29536",
+                spec);
             return -2;
         }
         return gear_transport_socketcand_open(out, host, port, err, errlen);
     }
-    snprintf(err, errlen, "--can %s: unknown transport; use socketcan:IFACE or "
-             "socketcand:HOST:PORT", spec);
+    snprintf(err, errlen,
+             "--can %s: unknown transport; use socketcan:IFACE or "
+             "socketcand:HOST:PORT",
+             spec);
     return -2;
 }
 

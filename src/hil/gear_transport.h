@@ -29,16 +29,16 @@ extern "C" {
 
 /* Counters kept by every transport (read them freely). */
 typedef struct gear_transport_stats {
-    uint64_t rx_frames;        /* frames handed to the caller */
-    uint64_t tx_frames;        /* frames written to the socket */
-    uint64_t tx_dropped;       /* frames not sent: no peer, or peer too slow */
-    uint64_t proto_errors;     /* socketcand: malformed or unexpected messages */
-    uint64_t garbage_bytes;    /* socketcand: bytes outside < > or over-long */
+    uint64_t rx_frames;     /* frames handed to the caller */
+    uint64_t tx_frames;     /* frames written to the socket */
+    uint64_t tx_dropped;    /* frames not sent: no peer, or peer too slow */
+    uint64_t proto_errors;  /* socketcand: malformed or unexpected messages */
+    uint64_t garbage_bytes; /* socketcand: bytes outside < > or over-long */
     uint64_t clients_accepted; /* socketcand */
     uint64_t clients_refused;  /* socketcand: a client already connected */
     uint64_t disconnects;      /* socketcand: client gone (or dropped by us) */
     uint64_t handshake_timeouts;
-    uint64_t rx_errors;        /* socketcan: read errors, short frames */
+    uint64_t rx_errors; /* socketcan: read errors, short frames */
 } gear_transport_stats;
 
 typedef struct gear_transport gear_transport;
@@ -61,15 +61,15 @@ typedef struct gear_transport_ops {
 
 struct gear_transport {
     const gear_transport_ops *ops;
-    const char *kind;           /* "socketcan" or "socketcand" */
-    char iface[32];             /* name for the candump log */
-    char describe[128];         /* e.g. "socketcand server on 127.0.0.1:29536" */
-    uint32_t session;           /* +1 at every new peer (socketcand client
-                                   reaching raw mode): the loop resyncs the
-                                   alive counter when it changes */
-    int connected;              /* a peer can receive frames now */
+    const char *kind;   /* "socketcan" or "socketcand" */
+    char iface[32];     /* name for the candump log */
+    char describe[128]; /* e.g. "socketcand server on 127.0.0.1:29536" */
+    uint32_t session;   /* +1 at every new peer (socketcand client
+                           reaching raw mode): the loop resyncs the
+                           alive counter when it changes */
+    int connected;      /* a peer can receive frames now */
     gear_transport_stats stats;
-    char err[256];              /* last fatal error */
+    char err[256]; /* last fatal error */
     void *impl;
 };
 
@@ -90,7 +90,8 @@ static inline int gear_transport_recv(gear_transport *t, gear_can_frame *f)
 {
     return t->ops->recv(t, f);
 }
-static inline int gear_transport_send(gear_transport *t, const gear_can_frame *f)
+static inline int gear_transport_send(gear_transport *t,
+                                      const gear_can_frame *f)
 {
     return t->ops->send(t, f);
 }
@@ -98,7 +99,8 @@ static inline int gear_transport_flush(gear_transport *t)
 {
     return t->ops->flush(t);
 }
-static inline int gear_transport_pollfds(gear_transport *t, struct pollfd *fds, int max)
+static inline int gear_transport_pollfds(gear_transport *t, struct pollfd *fds,
+                                         int max)
 {
     return t->ops->pollfds(t, fds, max);
 }
@@ -110,12 +112,13 @@ static inline unsigned gear_transport_tx_room(gear_transport *t)
 void gear_transport_close(gear_transport *t);
 
 /* socketcand server limits (bytes / frames). */
-#define GEAR_SCD_RXBUF 4096u         /* unparsed input kept per client */
-#define GEAR_SCD_TXBUF 65536u        /* queued output per client */
-#define GEAR_SCD_RXQ 1024u           /* parsed frames not yet taken */
-#define GEAR_SCD_HANDSHAKE_MS 5000   /* hi -> rawmode must take less */
-#define GEAR_SCD_TX_GRACE_MS 100     /* after rawmode's < ok >: hold frames
-                                        so python-can reads < ok > alone */
+#define GEAR_SCD_RXBUF 4096u       /* unparsed input kept per client */
+#define GEAR_SCD_TXBUF 65536u      /* queued output per client */
+#define GEAR_SCD_RXQ 1024u         /* parsed frames not yet taken */
+#define GEAR_SCD_HANDSHAKE_MS 5000 /* hi -> rawmode must take less */
+#define GEAR_SCD_TX_GRACE_MS                                                   \
+    100 /* after rawmode's < ok >: hold frames                                 \
+           so python-can reads < ok > alone */
 
 #ifdef __cplusplus
 }

@@ -102,7 +102,8 @@ static int sc_flush(gear_transport *t)
 static int sc_pollfds(gear_transport *t, struct pollfd *fds, int max)
 {
     sc_impl *s = t->impl;
-    if (max < 1) return 0;
+    if (max < 1)
+        return 0;
     fds[0].fd = s->fd;
     fds[0].events = POLLIN;
     fds[0].revents = 0;
@@ -125,8 +126,8 @@ static void sc_close(gear_transport *t)
     free(t);
 }
 
-static const gear_transport_ops sc_ops = {sc_recv, sc_send, sc_flush, sc_pollfds,
-                                          sc_tx_room, sc_close};
+static const gear_transport_ops sc_ops = {sc_recv,    sc_send,    sc_flush,
+                                          sc_pollfds, sc_tx_room, sc_close};
 
 int gear_transport_socketcan_open(gear_transport **out, const char *iface,
                                   char *err, size_t errlen)
@@ -140,14 +141,17 @@ int gear_transport_socketcan_open(gear_transport **out, const char *iface,
     *out = NULL;
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
-        snprintf(err, errlen, "socketcan:%s: cannot open a CAN socket: %s (this kernel has "
-                 "no SocketCAN support? use --can socketcand:127.0.0.1:PORT instead)",
+        snprintf(err, errlen,
+                 "socketcan:%s: cannot open a CAN socket: %s (this kernel has "
+                 "no SocketCAN support? use --can socketcand:127.0.0.1:PORT "
+                 "instead)",
                  iface, strerror(errno));
         return -1;
     }
     idx = if_nametoindex(iface);
     if (idx == 0u) {
-        snprintf(err, errlen, "socketcan:%s: no such CAN interface (create a virtual one: "
+        snprintf(err, errlen,
+                 "socketcan:%s: no such CAN interface (create a virtual one: "
                  "sudo ip link add dev %s type vcan && sudo ip link set up %s)",
                  iface, iface, iface);
         close(fd);
@@ -157,14 +161,16 @@ int gear_transport_socketcan_open(gear_transport **out, const char *iface,
     addr.can_family = AF_CAN;
     addr.can_ifindex = (int)idx;
     if (bind(fd, (struct sockaddr *)&addr, sizeof addr) != 0) {
-        snprintf(err, errlen, "socketcan:%s: cannot bind: %s", iface, strerror(errno));
+        snprintf(err, errlen, "socketcan:%s: cannot bind: %s", iface,
+                 strerror(errno));
         close(fd);
         return -1;
     }
     flags = fcntl(fd, F_GETFL, 0);
     if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) != 0 ||
         fcntl(fd, F_SETFD, FD_CLOEXEC) != 0) {
-        snprintf(err, errlen, "socketcan:%s: fcntl: %s", iface, strerror(errno));
+        snprintf(err, errlen, "socketcan:%s: fcntl: %s", iface,
+                 strerror(errno));
         close(fd);
         return -1;
     }
@@ -194,8 +200,10 @@ int gear_transport_socketcan_open(gear_transport **out, const char *iface,
                                   char *err, size_t errlen)
 {
     *out = NULL;
-    snprintf(err, errlen, "socketcan:%s: SocketCAN exists on Linux only; use --can "
-             "socketcand:127.0.0.1:PORT", iface);
+    snprintf(err, errlen,
+             "socketcan:%s: SocketCAN exists on Linux only; use --can "
+             "socketcand:127.0.0.1:PORT",
+             iface);
     return -1;
 }
 

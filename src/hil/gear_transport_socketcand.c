@@ -73,7 +73,8 @@ static int64_t now_ms(void)
 static int set_nonblock_cloexec(int fd)
 {
     int fl = fcntl(fd, F_GETFL, 0);
-    if (fl < 0 || fcntl(fd, F_SETFL, fl | O_NONBLOCK) != 0) return -1;
+    if (fl < 0 || fcntl(fd, F_SETFL, fl | O_NONBLOCK) != 0)
+        return -1;
     return fcntl(fd, F_SETFD, FD_CLOEXEC);
 }
 
@@ -98,7 +99,8 @@ static void flush_out(gear_transport *t)
 {
     scd_impl *s = t->impl;
     while (s->cfd >= 0 && s->out_off < s->out_len) {
-        ssize_t n = send(s->cfd, s->out + s->out_off, s->out_len - s->out_off, SEND_FLAGS);
+        ssize_t n = send(s->cfd, s->out + s->out_off, s->out_len - s->out_off,
+                         SEND_FLAGS);
         if (n > 0) {
             s->out_off += (size_t)n;
         } else if (n < 0 && errno == EINTR) {
@@ -123,7 +125,8 @@ static int queue_out(scd_impl *s, const char *p, size_t n)
         s->out_len -= s->out_off;
         s->out_off = 0u;
     }
-    if (s->out_len + n > sizeof s->out) return 1;
+    if (s->out_len + n > sizeof s->out)
+        return 1;
     memcpy(s->out + s->out_len, p, n);
     s->out_len += n;
     return 0;
@@ -151,8 +154,8 @@ static void accept_clients(gear_transport *t)
             continue;
         }
         if (s->cfd >= 0) {
-            static const char busy[] =
-                "< error gearc serves one client at a time and one is connected >";
+            static const char busy[] = "< error gearc serves one client at a "
+                                       "time and one is connected >";
             ssize_t n = send(fd, busy, sizeof busy - 1u, SEND_FLAGS);
             (void)n;
             close(fd);
@@ -179,12 +182,11 @@ static void handle(gear_transport *t, const gear_scd_msg *m, size_t consumed)
     scd_impl *s = t->impl;
     int raw = s->st == CL_RAW;
     switch (m->kind) {
-    case GEAR_SCD_GARBAGE:
-        t->stats.garbage_bytes += consumed;
-        break;
+    case GEAR_SCD_GARBAGE: t->stats.garbage_bytes += consumed; break;
     case GEAR_SCD_BAD:
         t->stats.proto_errors++;
-        if (!raw) reply(t, "< error syntax error >");
+        if (!raw)
+            reply(t, "< error syntax error >");
         break;
     case GEAR_SCD_OPEN:
         if (s->st == CL_WAIT_OPEN) {
@@ -193,7 +195,8 @@ static void handle(gear_transport *t, const gear_scd_msg *m, size_t consumed)
             reply(t, "< ok >");
         } else {
             t->stats.proto_errors++;
-            if (!raw) reply(t, "< error bus already open >");
+            if (!raw)
+                reply(t, "< error bus already open >");
         }
         break;
     case GEAR_SCD_RAWMODE:
@@ -206,11 +209,13 @@ static void handle(gear_transport *t, const gear_scd_msg *m, size_t consumed)
             reply(t, "< ok >");
         } else {
             t->stats.proto_errors++;
-            if (!raw) reply(t, "< error open a bus first >");
+            if (!raw)
+                reply(t, "< error open a bus first >");
         }
         break;
     case GEAR_SCD_ECHO:
-        if (raw) s->hold_tx = 0;
+        if (raw)
+            s->hold_tx = 0;
         reply(t, "< echo >");
         break;
     case GEAR_SCD_SEND:
@@ -226,11 +231,11 @@ static void handle(gear_transport *t, const gear_scd_msg *m, size_t consumed)
         break;
     case GEAR_SCD_OTHER:
         t->stats.proto_errors++;
-        if (!raw) reply(t, "< error unknown command >");
+        if (!raw)
+            reply(t, "< error unknown command >");
         break;
     case GEAR_SCD_NEED_MORE:
-    default:
-        break;
+    default: break;
     }
 }
 
@@ -242,12 +247,15 @@ static void parse_input(gear_transport *t)
     while (s->cfd >= 0 && s->q_len < GEAR_SCD_RXQ && pos < s->in_len) {
         gear_scd_msg m;
         size_t used = 0u;
-        gear_scd_kind k = gear_scd_parse(s->in + pos, s->in_len - pos, &m, &used);
+        gear_scd_kind k =
+            gear_scd_parse(s->in + pos, s->in_len - pos, &m, &used);
         pos += used;
-        if (k == GEAR_SCD_NEED_MORE) break;
+        if (k == GEAR_SCD_NEED_MORE)
+            break;
         handle(t, &m, used);
     }
-    if (s->cfd < 0) return; /* dropped while replying */
+    if (s->cfd < 0)
+        return; /* dropped while replying */
     if (pos > 0u) {
         memmove(s->in, s->in + pos, s->in_len - pos);
         s->in_len -= pos;
@@ -258,7 +266,8 @@ static void service(gear_transport *t)
 {
     scd_impl *s = t->impl;
     accept_clients(t);
-    if (s->cfd < 0) return;
+    if (s->cfd < 0)
+        return;
     if (s->st != CL_RAW && now_ms() - s->t_connect_ms > GEAR_SCD_HANDSHAKE_MS) {
         t->stats.handshake_timeouts++;
         reply(t, "< error handshake timeout >");
@@ -276,13 +285,15 @@ static void service(gear_transport *t)
             return;
         }
         if (n < 0) {
-            if (errno != EAGAIN && errno != EWOULDBLOCK) drop_client(t);
+            if (errno != EAGAIN && errno != EWOULDBLOCK)
+                drop_client(t);
             return;
         }
         s->in_len += (size_t)n;
         parse_input(t);
     }
-    if (s->cfd >= 0 && s->out_len > s->out_off) flush_out(t);
+    if (s->cfd >= 0 && s->out_len > s->out_off)
+        flush_out(t);
 }
 
 static int scd_recv(gear_transport *t, gear_can_frame *f)
@@ -332,7 +343,8 @@ static int scd_send(gear_transport *t, const gear_can_frame *f)
 static int scd_flush(gear_transport *t)
 {
     scd_impl *s = t->impl;
-    if (s->cfd >= 0 && s->out_len > s->out_off) flush_out(t);
+    if (s->cfd >= 0 && s->out_len > s->out_off)
+        flush_out(t);
     return 0;
 }
 
@@ -349,8 +361,10 @@ static int scd_pollfds(gear_transport *t, struct pollfd *fds, int max)
     if (s->cfd >= 0 && n < max) {
         fds[n].fd = s->cfd;
         fds[n].events = 0;
-        if (s->in_len < sizeof s->in && s->q_len < GEAR_SCD_RXQ) fds[n].events |= POLLIN;
-        if (s->out_len > s->out_off) fds[n].events |= POLLOUT;
+        if (s->in_len < sizeof s->in && s->q_len < GEAR_SCD_RXQ)
+            fds[n].events |= POLLIN;
+        if (s->out_len > s->out_off)
+            fds[n].events |= POLLOUT;
         fds[n].revents = 0;
         ++n;
     }
@@ -371,18 +385,29 @@ static void scd_close(gear_transport *t)
 {
     scd_impl *s = t->impl;
     if (s != NULL) {
-        if (s->cfd >= 0) {
+        /* give a reading client up to 1 s for what is still queued (the
+         * last ticks of a lockstep run), then close */
+        int64_t end = now_ms() + 1000;
+        while (s->cfd >= 0 && s->out_len > s->out_off && now_ms() < end) {
+            struct pollfd p;
+            p.fd = s->cfd;
+            p.events = POLLOUT;
+            p.revents = 0;
+            (void)poll(&p, 1, 50);
             flush_out(t);
-            if (s->cfd >= 0) close(s->cfd);
         }
-        if (s->lfd >= 0) close(s->lfd);
+        if (s->cfd >= 0) {
+            close(s->cfd);
+        }
+        if (s->lfd >= 0)
+            close(s->lfd);
     }
     free(s);
     free(t);
 }
 
-static const gear_transport_ops scd_ops = {scd_recv, scd_send, scd_flush, scd_pollfds,
-                                           scd_tx_room, scd_close};
+static const gear_transport_ops scd_ops = {scd_recv,    scd_send,    scd_flush,
+                                           scd_pollfds, scd_tx_room, scd_close};
 
 int gear_transport_socketcand_open(gear_transport **out, const char *host,
                                    unsigned port, char *err, size_t errlen)
@@ -404,8 +429,8 @@ int gear_transport_socketcand_open(gear_transport **out, const char *host,
     hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
     rc = getaddrinfo(h, portstr, &hints, &res);
     if (rc != 0) {
-        snprintf(err, errlen, "socketcand:%s:%u: cannot resolve %s: %s", h, port, h,
-                 gai_strerror(rc));
+        snprintf(err, errlen, "socketcand:%s:%u: cannot resolve %s: %s", h,
+                 port, h, gai_strerror(rc));
         return -1;
     }
     for (ai = res; ai != NULL; ai = ai->ai_next) {
@@ -427,12 +452,14 @@ int gear_transport_socketcand_open(gear_transport **out, const char *host,
     freeaddrinfo(res);
     if (fd < 0) {
         if (last_errno == EADDRINUSE) {
-            snprintf(err, errlen, "socketcand:%s:%u: port %u is already in use (another "
-                     "gearc or socketcand?); choose another port, or 0 for any free one",
+            snprintf(err, errlen,
+                     "socketcand:%s:%u: port %u is already in use (another "
+                     "gearc or socketcand?); choose another port, or 0 for any "
+                     "free one",
                      h, port, port);
         } else {
-            snprintf(err, errlen, "socketcand:%s:%u: cannot listen: %s", h, port,
-                     strerror(last_errno));
+            snprintf(err, errlen, "socketcand:%s:%u: cannot listen: %s", h,
+                     port, strerror(last_errno));
         }
         return -1;
     }
@@ -452,12 +479,14 @@ int gear_transport_socketcand_open(gear_transport **out, const char *host,
     t->impl = s;
     snprintf(t->iface, sizeof t->iface, "%s", "socketcand");
     if (getsockname(fd, (struct sockaddr *)&sa, &salen) == 0 &&
-        getnameinfo((struct sockaddr *)&sa, salen, hostbuf, sizeof hostbuf, servbuf,
-                    sizeof servbuf, NI_NUMERICHOST | NI_NUMERICSERV) == 0) {
-        snprintf(t->describe, sizeof t->describe, "socketcand server on %s:%s", hostbuf,
-                 servbuf);
+        getnameinfo((struct sockaddr *)&sa, salen, hostbuf, sizeof hostbuf,
+                    servbuf, sizeof servbuf,
+                    NI_NUMERICHOST | NI_NUMERICSERV) == 0) {
+        snprintf(t->describe, sizeof t->describe, "socketcand server on %s:%s",
+                 hostbuf, servbuf);
     } else {
-        snprintf(t->describe, sizeof t->describe, "socketcand server on %s:%u", h, port);
+        snprintf(t->describe, sizeof t->describe, "socketcand server on %s:%u",
+                 h, port);
     }
     *out = t;
     return 0;

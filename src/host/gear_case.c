@@ -27,7 +27,10 @@ const char *const gear_case_keys[] = {
     "omega0", "theta0", "start", "solver", "rtol", "atol",
     /* geometry and material: derived parameters, eqs. (5)-(10) */
     "rho", "E", "nu", "G", "r_shaft", "L_shaft", "face_width", "kp", "kg",
-    "qmb_factor", NULL};
+    "qmb_factor",
+    /* nonlinear mesh (gear.h, gear_mesh) */
+    "zp", "backlash", "backlash_damping", "contact_ratio", "kmb_single",
+    "kmb_double", "kmb_fourier", "ste", "crack_tooth", "crack_depth", NULL};
 
 static const char *const solver_names[] = {
     "rk4", "rk4-stagewise", "exact", "arkode", "arkode-implicit", "arkode-rk4",
@@ -768,6 +771,11 @@ static const num_key num_keys[] = {
     {"kp", CASE_FIELD(geo.kp), POSITIVE, 0},
     {"kg", CASE_FIELD(geo.kg), POSITIVE, 0},
     {"qmb_factor", CASE_FIELD(geo.qmb_factor), NONNEG, 0},
+    {"backlash", CASE_FIELD(mesh.backlash_m), NONNEG, 0},
+    {"contact_ratio", CASE_FIELD(mesh.contact_ratio), POSITIVE, 0},
+    {"kmb_single", CASE_FIELD(mesh.k_single), POSITIVE, 0},
+    {"kmb_double", CASE_FIELD(mesh.k_double), POSITIVE, 0},
+    {"crack_depth", CASE_FIELD(mesh.crack_depth), NONNEG, 0},
 };
 
 /* The inputs a derivable key needs (eqs. 5-10), as a hint; NULL when the
@@ -791,7 +799,8 @@ static const char *derivable(const gear_case *c, const char *key)
                    : "or r_shaft, L_shaft and G (or E, nu) for eq. 6";
     }
     if (strcmp(key, "kmb") == 0) {
-        return hertz || has(c, "kp") || has(c, "kg")
+        return hertz || has(c, "kp") || has(c, "kg") ||
+                       (has(c, "kmb_single") && has(c, "kmb_double"))
                    ? NULL
                    : "or E, nu, face_width for eq. 8, or kp, kg for eq. 9";
     }
@@ -949,7 +958,13 @@ static int derive(gear_case *c, char *msg)
         p->kc = gear_derive_shaft_stiffness(g->G, g->r_shaft, g->L_shaft);
         note(c, "kc", "eq. 6: pi G r_shaft^4 / (2 L_shaft)");
     }
-    if (!has(c, "kmb")) {
+    if (!has(c, "kmb") && has(c, "kmb_single") && has(c, "kmb_double")) {
+        const double eps = c->mesh.contact_ratio > 0.0 ? c->mesh.contact_ratio : 1.0;
+        p->kmb = (eps - 1.0) * c->mesh.k_double + (2.0 - eps) * c->mesh.k_single;
+        note(c, "kmb", "mean of the square wave: (eps - 1) kmb_double + "
+                       "(2 - eps) kmb_single");
+    }
+    if (!has(c, "kmb") && !(has(c, "kmb_single") && has(c, "kmb_double"))) {
         /* eq. 8 alone, or eq. 9: every stiffness given, in series */
         double k[3];
         size_t n = 0;
@@ -982,11 +997,147 @@ static int derive(gear_case *c, char *msg)
     return 0;
 }
 
+/* An integer key in [lo, hi]; 0 when absent (value untouched). */
+static int entry_int(const gear_case *c, const char *key, int lo, int hi,
+                     int *out, char *msg)
+{
+    const gear_entry *e = find_entry(c, key);
+    double v;
+    if (e == NULL) {
+        return 0;
+    }
+    if (entry_number(e, &v, msg) != 0) {
+        return -1;
+    }
+    if (!(v >= lo && v <= hi) || floor(v) != v) {
+        return fail(msg, &e->at, e->key,
+                    "out of range: must be an integer in [%d, %d], got %.17g",
+                    lo, hi, v);
+    }
+    *out = (int)v;
+    return 0;
+}
+
+/* A list `a1 b1 a2 b2 ...` of cosine/sine pairs into cos[] and sin[]. */
+static int entry_pairs(const gear_case *c, const char *key, double *cs,
+                       double *sn, int *n, char *msg)
+{
+    const gear_entry *e = find_entry(c, key);
+    token_list tl;
+    size_t i;
+    if (e == NULL) {
+        return 0;
+    }
+    if (tokenize(e->value, &tl) != 0) {
+        tokens_free(&tl);
+        return fail(msg, &e->at, e->key, "out of memory");
+    }
+    if (tl.n == 0 || tl.n % 2 != 0 || tl.n > 2 * GEAR_MESH_MAX_HARMONICS) {
+        const size_t got = tl.n;
+        tokens_free(&tl);
+        return fail(msg, &e->at, e->key,
+                    "needs cosine/sine pairs 'c1 s1 c2 s2 ...' (1 to %d "
+                    "harmonics): got %zu value%s",
+                    GEAR_MESH_MAX_HARMONICS, got, got == 1 ? "" : "s");
+    }
+    for (i = 0; i < tl.n; ++i) {
+        const char *why;
+        double v;
+        if (parse_number(tl.tok[i], &v, &why) != 0) {
+            tokens_free(&tl);
+            return fail(msg, &e->at, e->key, "value %zu: %s", i + 1, why);
+        }
+        (i % 2 == 0 ? cs : sn)[i / 2] = v;
+    }
+    *n = (int)(tl.n / 2);
+    tokens_free(&tl);
+    return 0;
+}
+
+/* The nonlinear mesh keys (numbers already read by read_numbers). */
+static int read_mesh(gear_case *c, char *msg)
+{
+    gear_mesh *g = &c->mesh;
+    const gear_entry *e;
+    double sum = 0.0;
+    int i;
+    static const char *const phase_keys[] = {"kmb_single", "kmb_fourier",
+                                             "ste", "crack_depth", NULL};
+    if (entry_int(c, "zp", 1, 100000, &g->z_p, msg) != 0 ||
+        entry_pairs(c, "kmb_fourier", g->k_cos, g->k_sin, &g->n_kfourier,
+                    msg) != 0 ||
+        entry_pairs(c, "ste", g->ste_cos, g->ste_sin, &g->n_ste, msg) != 0) {
+        return -1;
+    }
+    e = find_entry(c, "backlash_damping");
+    if (e != NULL) {
+        if (strcmp(e->value, "always") == 0) {
+            g->damping_contact_only = 0;
+        } else if (strcmp(e->value, "contact") == 0) {
+            g->damping_contact_only = 1;
+        } else {
+            return fail(msg, &e->at, e->key,
+                        "expected 'always' (Kahraman & Singh: q_mb d' also in "
+                        "the dead zone) or 'contact', got '%.40s'",
+                        e->value);
+        }
+    }
+    e = find_entry(c, "contact_ratio");
+    if (e != NULL && !(g->contact_ratio >= 1.0 && g->contact_ratio < 2.0)) {
+        return fail(msg, &e->at, e->key,
+                    "out of range: must lie in [1, 2), got %.17g",
+                    g->contact_ratio);
+    }
+    if (has(c, "kmb_single") != has(c, "kmb_double")) {
+        e = find_entry(c, has(c, "kmb_single") ? "kmb_single" : "kmb_double");
+        return fail(msg, &e->at, e->key,
+                    "give both kmb_single and kmb_double (the square wave)");
+    }
+    if (has(c, "kmb_single") && has(c, "kmb_fourier")) {
+        e = find_entry(c, "kmb_fourier");
+        return fail(msg, &e->at, e->key,
+                    "give either the square wave (kmb_single, kmb_double) or "
+                    "kmb_fourier, not both");
+    }
+    for (i = 0; i < g->n_kfourier; ++i) {
+        sum += fabs(g->k_cos[i]) + fabs(g->k_sin[i]);
+    }
+    if (!(sum <= 1.0)) {
+        e = find_entry(c, "kmb_fourier");
+        return fail(msg, &e->at, e->key,
+                    "out of range: sum of |a_n| + |b_n| = %.6g > 1 makes the "
+                    "stiffness negative", sum);
+    }
+    e = find_entry(c, "crack_depth");
+    if (e != NULL && !(g->crack_depth < 1.0)) {
+        return fail(msg, &e->at, e->key,
+                    "out of range: must lie in [0, 1), got %.17g", g->crack_depth);
+    }
+    for (i = 0; phase_keys[i] != NULL; ++i) {
+        e = find_entry(c, phase_keys[i]);
+        if (e != NULL && !has(c, "zp")) {
+            return fail(msg, &e->at, e->key,
+                        "needs zp (pinion teeth): the mesh phase is z_p theta2");
+        }
+    }
+    if (has(c, "crack_tooth") || has(c, "crack_depth")) {
+        if (!has(c, "crack_depth") || !has(c, "crack_tooth")) {
+            e = find_entry(c, has(c, "crack_tooth") ? "crack_tooth" : "crack_depth");
+            return fail(msg, &e->at, e->key,
+                        "give both crack_tooth and crack_depth");
+        }
+        if (entry_int(c, "crack_tooth", 0, g->z_p - 1, &g->crack_tooth, msg) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* Cross-key checks and derived values. */
 static int finish(gear_case *c, char *msg)
 {
     const gear_entry *e;
-    if (derive(c, msg) != 0) {
+    if (read_mesh(c, msg) != 0 || derive(c, msg) != 0) {
         return -1;
     }
     if (find_entry(c, "fc") == NULL) {
@@ -1122,5 +1273,21 @@ void gear_case_print_inputs(const gear_case *c, FILE *f)
             continue; /* not given and not used */
         }
         fprintf(f, "  %-10s = %-22.17g (%s)\n", keys[i], vals[i], at);
+    }
+    for (i = 0; gear_case_keys[i] != NULL; ++i) {
+        const char *k = gear_case_keys[i];
+        const gear_entry *e = find_entry(c, k);
+        size_t j;
+        int mesh_key = 0;
+        static const char *const mesh_keys[] = {
+            "zp", "backlash", "backlash_damping", "contact_ratio", "kmb_single",
+            "kmb_double", "kmb_fourier", "ste", "crack_tooth", "crack_depth"};
+        for (j = 0; j < sizeof mesh_keys / sizeof mesh_keys[0]; ++j) {
+            mesh_key |= strcmp(k, mesh_keys[j]) == 0;
+        }
+        if (mesh_key && e != NULL) {
+            fprintf(f, "  %-10s = %-22s (%s)\n", k, e->value,
+                    gear_case_origin(c, k, at, sizeof at));
+        }
     }
 }

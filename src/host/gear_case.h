@@ -61,6 +61,7 @@ typedef struct gear_derived {
 typedef struct gear_case {
     gear_params p;
     gear_geometry geo;
+    gear_mesh mesh;    /* nonlinear mesh (zeroed: the paper's linear mesh) */
     gear_torque tin, tout;
     double t_end;      /* s, > 0 */
     double dt;         /* s, 0 = automatic */

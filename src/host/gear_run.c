@@ -58,6 +58,10 @@ int gear_run_prepare(gear_run *r, gear_case *c, char *msg)
     if (err != GEAR_OK) {
         return key_fail(r, "Im", msg, gear_strerror(err));
     }
+    err = gear_model_set_mesh(&r->model, &c->mesh);
+    if (err != GEAR_OK) {
+        return key_fail(r, "zp", msg, gear_strerror(err));
+    }
     err = gear_model_set_profiles(&r->model, &c->tin.prof, &c->tout.prof);
     if (err != GEAR_OK) {
         return key_fail(r, "Tin_profile", msg, gear_strerror(err));

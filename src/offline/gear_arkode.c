@@ -12,13 +12,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gear/gear_discrete.h" /* gear_model_is_linear */
 #include "gear_sundials_compat.h"
 
 #if GEAR_REAL_IS_FLOAT
 #error "the ARKode solvers integrate in double: link the double core"
 #endif
-
-#define TWO_PI 6.283185307179586476925286766559
 
 typedef enum ark_kind {
     ARK_KIND_ERK = 0,  /* arkode */
@@ -31,11 +30,21 @@ typedef enum ark_kind {
 typedef struct seg_data {
     const gear_model *m;
     gear_time t_seg;
+    double w1_hi, w1_lo;        /* the rate base: w1 = w1_hi + w1_lo + y[4] */
+    double th1_hi, th1_lo;      /* the angle base within one revolution:
+                                   the mesh phase (gear_mesh) reads theta1 */
     double J[GEAR_NX][GEAR_NX]; /* arkode-implicit: the constant Jacobian */
 } seg_data;
 
+/* The input shaft's angle and rate at the last stop, in the core's
+ * compensated form (theta1 = rev 2 pi + a_hi + a_lo, w1 = w_hi + w_lo). */
+typedef struct base_state {
+    double rev, a_hi, a_lo;
+    double w_hi, w_lo;
+} base_state;
+
 /* Counters, summed over resets (some versions zero them on a reset). */
-enum { C_STEPS, C_RHS, C_NETF, C_NNI, C_NSETUPS, C_NJAC, C_N };
+enum { C_STEPS, C_RHS, C_NETF, C_NNI, C_N };
 
 typedef struct ark_solver {
     ark_kind kind;
@@ -49,6 +58,7 @@ typedef struct ark_solver {
     ARKodeButcherTable B;
     void *mem;
     seg_data d;
+    base_state base;
     long acc[C_N];
 } ark_solver;
 
@@ -57,10 +67,13 @@ typedef struct ark_solver {
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
 {
     const seg_data *d = (const seg_data *)user_data;
-    gear_real tin, tout;
+    gear_real tin, tout, yc[GEAR_NX];
+    memcpy(yc, N_VGetArrayPointer(y), sizeof yc);
+    yc[GEAR_X_TH1] += d->th1_hi + d->th1_lo; /* theta1 as the core has it */
     gear_model_torques(d->m, (gear_time)t, d->t_seg, &tin, &tout);
-    gear_model_deriv(d->m, N_VGetArrayPointer(y), tin, tout,
-                     N_VGetArrayPointer(ydot));
+    gear_model_deriv(d->m, yc, tin, tout, N_VGetArrayPointer(ydot));
+    /* y[4] is w1 less the base (see the state mapping): theta1' = w1 */
+    NV_Ith_S(ydot, GEAR_X_TH1) += d->w1_lo + d->w1_hi;
     return 0;
 }
 
@@ -103,23 +116,92 @@ static void model_jacobian(const gear_model *m, double J[GEAR_NX][GEAR_NX])
 
 /* ------------------------------------------------------- state mapping */
 
-/* ARKode's y from a core state: whole theta1 in y[0], whole w1 in y[4]. */
-static void y_from_state(const gear_state *s, const gear_model *m, double *y)
+/* The state handed to ARKode is the core's relative state (gear_x_index),
+ * but with theta1 and w1 counted from their values at the last restart
+ * (every corner; for arkode-rk4 also every row): y[0] = theta1 - theta1_b,
+ * y[4] = w1 - w1_b. The whole angle and rate are carried between restarts
+ * in compensated double-double form, as the core carries them, so that
+ * arkode-rk4 stays within round-off of the core's RK4 on long, fast runs.
+ * The RHS wrapper undoes the change of variables: it hands the core theta1
+ * within one revolution (the mesh phase reads it) and adds w1_b to
+ * theta1'. */
+
+#define TWO_PI_HI 6.283185307179586232     /* 2 pi rounded to double */
+#define TWO_PI_LO 2.4492935982947064e-16   /* 2 pi - TWO_PI_HI */
+
+static void two_sum(double a, double b, double *s, double *e)
 {
-    double theta[4], omega[4];
-    int i;
-    gear_state_absolute(s, m, theta, omega);
-    for (i = 0; i < GEAR_NX; ++i) {
-        y[i] = (double)s->x[i];
-    }
-    y[GEAR_X_TH1] = theta[0];
-    y[GEAR_X_W1] = omega[0];
+    const double sum = a + b;
+    const double bb = sum - a;
+    *s = sum;
+    *e = (a - (sum - bb)) + (b - bb);
 }
 
-/* A core state from ARKode's y (0 when it is not representable). */
-static int state_from_y(const double *y, gear_state *s)
+/* base (+)= increment, compensated; the angle kept within [0, 2 pi). */
+static void base_add(base_state *b, double dtheta, double dw)
 {
-    double rev;
+    double s, e;
+    two_sum(b->a_hi, dtheta, &s, &e);
+    two_sum(s, b->a_lo + e, &b->a_hi, &b->a_lo);
+    while (b->a_hi >= TWO_PI_HI) {
+        two_sum(b->a_hi, -TWO_PI_HI, &s, &e);
+        two_sum(s, b->a_lo + e - TWO_PI_LO, &b->a_hi, &b->a_lo);
+        b->rev += 1.0;
+    }
+    while (b->a_hi < 0.0) {
+        two_sum(b->a_hi, TWO_PI_HI, &s, &e);
+        two_sum(s, b->a_lo + e + TWO_PI_LO, &b->a_hi, &b->a_lo);
+        b->rev -= 1.0;
+    }
+    two_sum(b->w_hi, dw, &s, &e);
+    two_sum(s, b->w_lo + e, &b->w_hi, &b->w_lo);
+}
+
+/* Start: the base from the core's initial state, y its relative part. */
+static void start_from_state(ark_solver *a, const gear_state *s0)
+{
+    double *y = N_VGetArrayPointer(a->y);
+    int i;
+    for (i = 0; i < GEAR_NX; ++i) {
+        y[i] = (double)s0->x[i];
+    }
+    a->base.rev = (double)s0->rev;
+    a->base.a_hi = 0.0;
+    a->base.a_lo = 0.0;
+    a->base.w_hi = 0.0;
+    a->base.w_lo = 0.0;
+    base_add(&a->base, (double)s0->x[GEAR_X_TH1], 0.0);
+    base_add(&a->base, (double)s0->th1_lo, 0.0);
+    a->base.w_hi = (double)s0->x[GEAR_X_W1];
+    a->base.w_lo = (double)s0->w1_lo;
+    y[GEAR_X_TH1] = 0.0;
+    y[GEAR_X_W1] = 0.0;
+    a->d.w1_hi = a->base.w_hi;
+    a->d.w1_lo = a->base.w_lo;
+    a->d.th1_hi = a->base.a_hi;
+    a->d.th1_lo = a->base.a_lo;
+}
+
+/* At a restart: fold y[0], y[4] into the base and zero them (the caller
+ * has checked the state with current_state). */
+static void fold(ark_solver *a)
+{
+    double *y = N_VGetArrayPointer(a->y);
+    base_add(&a->base, y[GEAR_X_TH1], y[GEAR_X_W1]);
+    y[GEAR_X_TH1] = 0.0;
+    y[GEAR_X_W1] = 0.0;
+    a->d.w1_hi = a->base.w_hi;
+    a->d.w1_lo = a->base.w_lo;
+    a->d.th1_hi = a->base.a_hi;
+    a->d.th1_lo = a->base.a_lo;
+}
+
+/* The core state now: the base plus ARKode's y (0 when not finite or out
+ * of the core's range). */
+static int current_state(const ark_solver *a, gear_state *s)
+{
+    const double *y = N_VGetArrayPointer(a->y);
+    base_state b = a->base;
     int i;
     for (i = 0; i < GEAR_NX; ++i) {
         if (!isfinite(y[i])) {
@@ -127,14 +209,15 @@ static int state_from_y(const double *y, gear_state *s)
         }
         s->x[i] = (gear_real)y[i];
     }
-    rev = floor(y[GEAR_X_TH1] / TWO_PI);
-    if (fabs(rev) > 2147483647.0) {
+    base_add(&b, y[GEAR_X_TH1], y[GEAR_X_W1]);
+    if (!isfinite(b.rev) || fabs(b.rev) > 2147483647.0) {
         return 0;
     }
-    s->rev = (int32_t)rev;
-    gear_split_double(y[GEAR_X_TH1] - rev * TWO_PI, &s->x[GEAR_X_TH1],
-                      &s->th1_lo);
-    gear_split_double(y[GEAR_X_W1], &s->x[GEAR_X_W1], &s->w1_lo);
+    s->rev = (int32_t)b.rev;
+    s->x[GEAR_X_TH1] = (gear_real)b.a_hi;
+    s->th1_lo = (gear_real)b.a_lo;
+    s->x[GEAR_X_W1] = (gear_real)b.w_hi;
+    s->w1_lo = (gear_real)b.w_lo;
     return 1;
 }
 
@@ -213,8 +296,8 @@ static int alloc_fail(const ark_solver *a, const char *what, char *msg)
  * f(t_n+1, y_n+1) (llnl/sundials#311): wrong unless the last row of A is b.
  * Classic RK4 and Verner 8-5-6 are such tables; 6.4.1 silently ran neither.
  * Appending the FSAL stage (c = 1, row of A = b, weight 0) gives the same
- * method under the old check and the fixed one, at the same cost of one new
- * RHS evaluation per stage. Consumes B. */
+ * method under the old check and the fixed one, at the same cost (s new RHS
+ * evaluations per step, the first stage reused). Consumes B. */
 #define MAX_STAGES 16
 static ARKodeButcherTable with_fsal_stage(ARKodeButcherTable B)
 {
@@ -271,7 +354,7 @@ static ARKodeButcherTable classic_rk4(void)
 
 static int setup(ark_solver *a, const gear_run *r, char *msg)
 {
-    double *y;
+    long max_steps;
     int i;
     if (SUNContext_Create(GEAR_SUN_COMM_NULL, &a->ctx) != 0 || a->ctx == NULL) {
         a->ctx = NULL;
@@ -282,15 +365,14 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
     if (a->y == NULL || a->abstol == NULL) {
         return alloc_fail(a, "vectors", msg);
     }
-    y = N_VGetArrayPointer(a->y);
-    y_from_state(&r->s0, &r->model, y);
+    a->d.m = &r->model;
+    a->d.t_seg = 0.0;
+    start_from_state(a, &r->s0);
     for (i = 0; i < GEAR_NX; ++i) {
         NV_Ith_S(a->abstol, i) = a->atol;
     }
     NV_Ith_S(a->abstol, GEAR_X_D) = a->atol * GEAR_ARKODE_SCALE_D;
     NV_Ith_S(a->abstol, GEAR_X_VD) = a->atol * GEAR_ARKODE_SCALE_VD;
-    a->d.m = &r->model;
-    a->d.t_seg = 0.0;
 
     if (a->kind == ARK_KIND_DIRK) {
         a->stepper = GEAR_ARKSTEP;
@@ -305,9 +387,16 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
     gear_sun_quiet(a->ctx, a->mem, a->stepper);
     ARK_CHECK(a, "SetUserData", GEAR_ARK(a->stepper, SetUserData)(a->mem, &a->d),
               0.0, msg);
+    /* steps per output interval: the fixed step needs steps_per_row plus
+     * the corner splits (a negative limit switches the test off) */
+    max_steps = GEAR_ARKODE_MAX_STEPS;
+    if (a->kind == ARK_KIND_RK4) {
+        max_steps = r->steps_per_row < 1000000000000000ULL
+                        ? (long)r->steps_per_row + 64L
+                        : -1L;
+    }
     ARK_CHECK(a, "SetMaxNumSteps",
-              GEAR_ARK(a->stepper, SetMaxNumSteps)(a->mem, GEAR_ARKODE_MAX_STEPS),
-              0.0, msg);
+              GEAR_ARK(a->stepper, SetMaxNumSteps)(a->mem, max_steps), 0.0, msg);
 
     switch (a->kind) {
     case ARK_KIND_ERK:
@@ -338,7 +427,6 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
         ARK_CHECK(a, "SVtolerances",
                   GEAR_ARK(a->stepper, SVtolerances)(a->mem, a->rtol, a->abstol),
                   0.0, msg);
-        model_jacobian(&r->model, a->d.J);
         a->A = SUNDenseMatrix(GEAR_NX, GEAR_NX, a->ctx);
         if (a->A == NULL) {
             return alloc_fail(a, "dense matrix", msg);
@@ -347,17 +435,17 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
         if (a->LS == NULL) {
             return alloc_fail(a, "dense linear solver", msg);
         }
-#if GEAR_ARKODE_SHARED_API
-        ARK_CHECK(a, "SetLinearSolver", ARKodeSetLinearSolver(a->mem, a->LS, a->A),
-                  0.0, msg);
-        ARK_CHECK(a, "SetJacFn", ARKodeSetJacFn(a->mem, jac), 0.0, msg);
-        ARK_CHECK(a, "SetLinear", ARKodeSetLinear(a->mem, 0), 0.0, msg);
-#else
-        ARK_CHECK(a, "SetLinearSolver", ARKStepSetLinearSolver(a->mem, a->LS, a->A),
-                  0.0, msg);
-        ARK_CHECK(a, "SetJacFn", ARKStepSetJacFn(a->mem, jac), 0.0, msg);
-        ARK_CHECK(a, "SetLinear", ARKStepSetLinear(a->mem, 0), 0.0, msg);
-#endif
+        ARK_CHECK(a, "SetLinearSolver",
+                  GEAR_ARK_LS(SetLinearSolver)(a->mem, a->LS, a->A), 0.0, msg);
+        /* The linear model: its exact, constant Jacobian, and one Newton
+         * iteration per stage. A nonlinear mesh (gear_model_set_mesh):
+         * ARKode's difference-quotient Jacobian of the same RHS, and
+         * Newton iterated to convergence. */
+        if (gear_model_is_linear(&r->model)) {
+            model_jacobian(&r->model, a->d.J);
+            ARK_CHECK(a, "SetJacFn", GEAR_ARK_LS(SetJacFn)(a->mem, jac), 0.0, msg);
+            ARK_CHECK(a, "SetLinear", GEAR_ARK_LS(SetLinear)(a->mem, 0), 0.0, msg);
+        }
         break;
     }
     return 0;
@@ -374,22 +462,22 @@ static void read_counters(const ark_solver *a, long c[C_N])
         (void)GEAR_ARK(a->stepper, GetNumErrTestFails)(a->mem, &c[C_NETF]);
     }
     if (a->kind == ARK_KIND_DIRK) {
-        gear_sun_implicit_stats(a->mem, &c[C_NNI], &c[C_NSETUPS], &c[C_NJAC]);
+        (void)gear_sun_newton_iters(a->mem, &c[C_NNI]);
     }
 }
 
 /* Reset at (t, y) for the next interval, keeping the counters' sums and,
- * for the adaptive solvers, the last step size as the first guess. */
+ * for the adaptive solvers, the step ARKode would try next as the first. */
 static int reset_at(ark_solver *a, double t, char *msg)
 {
     long before[C_N], after[C_N];
     int i;
     read_counters(a, before);
     if (a->kind != ARK_KIND_RK4) {
-        sunrealtype hlast = 0.0;
-        if (GEAR_ARK(a->stepper, GetLastStep)(a->mem, &hlast) >= 0 && hlast > 0.0) {
+        sunrealtype hnext = 0.0;
+        if (GEAR_ARK(a->stepper, GetCurrentStep)(a->mem, &hnext) >= 0 && hnext > 0.0) {
             ARK_CHECK(a, "SetInitStep",
-                      GEAR_ARK(a->stepper, SetInitStep)(a->mem, hlast), t, msg);
+                      GEAR_ARK(a->stepper, SetInitStep)(a->mem, hnext), t, msg);
         }
     }
     ARK_CHECK(a, "Reset", GEAR_ARK(a->stepper, Reset)(a->mem, t, a->y), t, msg);
@@ -425,39 +513,24 @@ static double next_corner(const gear_model *m, double t, double tiny)
     return best;
 }
 
-/* End of the interval that starts at t: the next corner; for the fixed-step
- * RK4 also the next grid point n h when t is a corner off the grid, so that
- * the steps stay on the core's grid t = n h (the core splits the step that
- * holds a corner there). */
-static double next_break(const ark_solver *a, const gear_run *r, double t,
-                         double tiny)
+static int nonfinite(const ark_solver *a, double t, char *msg)
 {
-    double end = next_corner(&r->model, t, tiny);
-    if (a->kind == ARK_KIND_RK4) {
-        const double q = t / r->h;
-        if (fabs(floor(q + 0.5) * r->h - t) > tiny) {
-            double g = (floor(q) + 1.0) * r->h;
-            if (g <= t + tiny) {
-                g += r->h;
-            }
-            end = fmin(end, g);
-        }
-    }
-    return end;
+    snprintf(msg, GEAR_CASE_MSG, "%s: the solution went non-finite by "
+             "t = %.9g s", a->name, t);
+    return 1;
 }
 
-static int emit(const ark_solver *a, const gear_run *r, double t,
+/* The row at t_row from the current state. */
+static int emit(const ark_solver *a, const gear_run *r, double t_row,
                 gear_row_sink sink, void *ctx, char *msg)
 {
     gear_state s;
     gear_row row;
     memset(&s, 0, sizeof s);
-    if (!state_from_y(N_VGetArrayPointer(a->y), &s)) {
-        snprintf(msg, GEAR_CASE_MSG, "%s: the solution went non-finite by "
-                 "t = %.9g s", a->name, t);
-        return 1;
+    if (!current_state(a, &s)) {
+        return nonfinite(a, t_row, msg);
     }
-    gear_run_row(r, &s, t, &row);
+    gear_run_row(r, &s, t_row, &row);
     if (sink(ctx, &row) != 0) {
         snprintf(msg, GEAR_CASE_MSG, "output failed at t = %.6g s", row.t);
         return 1;
@@ -465,8 +538,11 @@ static int emit(const ark_solver *a, const gear_run *r, double t,
     return 0;
 }
 
-static int integrate(ark_solver *a, const gear_run *r, gear_row_sink sink,
-                     void *ctx, char *msg)
+/* arkode, arkode-implicit: intervals between corners; inside one, a stop at
+ * every row (Set*StopTime: rows are ends of ARKode's own steps, never
+ * interpolated). At a corner the state is rebased and ARKode reset. */
+static int integrate_adaptive(ark_solver *a, const gear_run *r,
+                              gear_row_sink sink, void *ctx, char *msg)
 {
     const uint64_t n = r->n_rows;
     const double t_last = gear_run_row_time(r, n - 1u);
@@ -474,24 +550,29 @@ static int integrate(ark_solver *a, const gear_run *r, gear_row_sink sink,
     const double tiny = 64.0 * DBL_EPSILON * fmax(t_last, r->c->output_dt);
     double t = 0.0;
     uint64_t k = 1;
+    int moved = 0; /* ARKode has stepped since its last (re)start */
     if (emit(a, r, 0.0, sink, ctx, msg) != 0) {
         return 1;
     }
     while (k < n) {
-        double t_end = next_break(a, r, t, tiny);
+        double t_end = next_corner(&r->model, t, tiny);
         if (t_end > t_last) {
             t_end = t_last;
         }
-        a->d.t_seg = (gear_time)(0.5 * (t + t_end));
-        if (t > 0.0 && reset_at(a, t, msg) != 0) {
-            return 1;
+        if (moved) {
+            fold(a);
+            if (reset_at(a, t, msg) != 0) {
+                return 1;
+            }
         }
+        a->d.t_seg = (gear_time)(0.5 * (t + t_end));
         for (;;) {
             const double t_row = gear_run_row_time(r, k);
             const int at_row = t_row <= t_end + tiny;
             const double target = at_row ? t_row : t_end;
             if (target - t > tiny) {
                 sunrealtype tret = t;
+                gear_state s;
                 int flag;
                 ARK_CHECK(a, "SetStopTime",
                           GEAR_ARK(a->stepper, SetStopTime)(a->mem, target), t, msg);
@@ -500,7 +581,11 @@ static int integrate(ark_solver *a, const gear_run *r, gear_row_sink sink,
                 if (flag < 0) {
                     return ark_fail(a, "Evolve", flag, (double)tret, msg);
                 }
+                moved = 1;
                 t = target;
+                if (!current_state(a, &s)) {
+                    return nonfinite(a, t, msg);
+                }
             }
             if (at_row) {
                 if (emit(a, r, t_row, sink, ctx, msg) != 0) {
@@ -518,6 +603,83 @@ static int integrate(ark_solver *a, const gear_run *r, gear_row_sink sink,
     return 0;
 }
 
+/* One fixed step (or piece of a split step) from t_from of length hs.
+ * ARKode is reset first when the state was rebased, the step length
+ * changes, or a corner sits at t_from (new profile pieces). */
+static int rk4_piece(ark_solver *a, double t_from, double hs, int restart,
+                     int *moved, double *h_cur, char *msg)
+{
+    sunrealtype tret = t_from;
+    int flag;
+    a->d.t_seg = (gear_time)(t_from + 0.5 * hs); /* as gear_rk4_advance */
+    if (*moved && (restart || !(hs == *h_cur))) {
+        if (!(hs == *h_cur)) {
+            ARK_CHECK(a, "SetFixedStep",
+                      GEAR_ARK(a->stepper, SetFixedStep)(a->mem, hs), t_from, msg);
+        }
+        if (reset_at(a, t_from, msg) != 0) {
+            return 1;
+        }
+    } else if (!(hs == *h_cur)) {
+        ARK_CHECK(a, "SetFixedStep",
+                  GEAR_ARK(a->stepper, SetFixedStep)(a->mem, hs), t_from, msg);
+    }
+    *h_cur = hs;
+    flag = GEAR_ARK(a->stepper, Evolve)(a->mem, t_from + hs, a->y, &tret,
+                                         ARK_ONE_STEP);
+    if (flag < 0) {
+        return ark_fail(a, "Evolve", flag, (double)tret, msg);
+    }
+    *moved = 1;
+    return 0;
+}
+
+/* arkode-rk4: the core's own step structure (gear_rk4_step): step n spans
+ * [n h, (n+1) h] from the integer counter, and a step holding corners is
+ * split at them; one ARKode step (ARK_ONE_STEP) per step or piece, so
+ * there is no stop-time clipping (whose shortened steps, measured against
+ * ARKode's accumulated time, drift from t = n h by round-off every row). */
+static int integrate_fixed(ark_solver *a, const gear_run *r,
+                           gear_row_sink sink, void *ctx, char *msg)
+{
+    const double h = r->h;
+    uint64_t step = 0, k, i;
+    int moved = 0, restart = 0;
+    double h_cur = h;
+    if (emit(a, r, 0.0, sink, ctx, msg) != 0) {
+        return 1;
+    }
+    for (k = 1; k < r->n_rows; ++k) {
+        for (i = 0; i < r->steps_per_row; ++i, ++step) {
+            const double t0 = (double)step * h;
+            const double t1 = (double)(step + 1u) * h;
+            double t = t0, c = next_corner(&r->model, t0, 0.0);
+            /* a corner on the step's start: the pieces change there */
+            restart |= next_corner(&r->model, t0 - 0.5 * h, 0.0) <= t0;
+            while (c > t && c < t1) {
+                if (rk4_piece(a, t, c - t, 1, &moved, &h_cur, msg) != 0) {
+                    return 1;
+                }
+                t = c;
+                c = next_corner(&r->model, c, 0.0);
+            }
+            if (rk4_piece(a, t, t > t0 ? t1 - t : h, restart || t > t0, &moved,
+                          &h_cur, msg) != 0) {
+                return 1;
+            }
+            restart = t > t0; /* after a split the next step restarts too */
+        }
+        if (emit(a, r, gear_run_row_time(r, k), sink, ctx, msg) != 0) {
+            return 1;
+        }
+        /* rebase at every row: theta1 and w1 stay compensated like the
+         * core's (one extra RHS evaluation per row, at the restart) */
+        fold(a);
+        restart = 1;
+    }
+    return 0;
+}
+
 static void describe(const ark_solver *a, const gear_run *r, gear_stats *st)
 {
     switch (a->kind) {
@@ -530,7 +692,8 @@ static void describe(const ark_solver *a, const gear_run *r, gear_stats *st)
     case ARK_KIND_DIRK:
         snprintf(st->desc, sizeof st->desc,
                  "arkode-implicit: ARKStep DIRK ARK548L2SA_DIRK_8_4_5, dense LU, "
-                 "exact Jacobian, rtol %.3g, atol %.3g (scaled)",
+                 "%s Jacobian, rtol %.3g, atol %.3g (scaled)",
+                 gear_model_is_linear(&r->model) ? "exact" : "difference-quotient",
                  a->rtol, a->atol);
         break;
     case ARK_KIND_ERK:
@@ -558,7 +721,8 @@ static int solve(const gear_run *r, ark_kind kind, const char *name,
     describe(&a, r, st);
     rc = setup(&a, r, msg);
     if (rc == 0) {
-        rc = integrate(&a, r, sink, ctx, msg);
+        rc = kind == ARK_KIND_RK4 ? integrate_fixed(&a, r, sink, ctx, msg)
+                                  : integrate_adaptive(&a, r, sink, ctx, msg);
     }
     if (a.mem != NULL) {
         read_counters(&a, c);

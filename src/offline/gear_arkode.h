@@ -5,9 +5,10 @@
  * includes no SUNDIALS header (gear_sundials_compat.h does, privately).
  *
  * State handed to ARKode (8 doubles, order gear_x_index): the core's
- * relative coordinates, except that y[0] is the whole input-shaft angle
- * theta1 (rad, revolutions included) and y[4] the whole rate w1 (rad/s);
- * rows are rebuilt as a gear_state (rev = floor(theta1 / 2 pi)) and filled
+ * relative coordinates, except that y[0] and y[4] are the input shaft's
+ * angle theta1 (rad) and rate w1 (rad/s) counted from their values at the
+ * last restart, which are kept in the core's compensated form (revolutions,
+ * angle within one, low parts). Rows are rebuilt as a gear_state and filled
  * by gear_run_row, so the CSV columns are exactly those of `rk4`.
  *
  * Torque-profile corners (pwl points of Tin and Tout) are never stepped
@@ -40,22 +41,26 @@
 
 /* `arkode`: adaptive explicit RK, ERKStep with ARKODE_VERNER_8_5_6
  * (8 stages, order 6, embedded order 5), named explicitly since the
- * default tables changed between SUNDIALS versions. */
+ * default tables changed between SUNDIALS versions; loaded and given its
+ * FSAL stage so that SUNDIALS 6.x runs it correctly (gear_arkode.c). */
 int gear_solve_arkode(const gear_run *r, gear_row_sink sink, void *ctx,
                       gear_stats *st, char *msg);
 
 /* `arkode-implicit`: ARKStep, fully implicit (the mesh terms are the stiff
  * part): the 5th-order, L-stable DIRK ARKODE_ARK548L2SA_DIRK_8_4_5 with a
- * dense direct linear solver and the exact (constant) Jacobian, obtained
- * from gear_model_deriv column by column. The model is linear, so ARKode
- * is told so (one Newton iteration per stage). */
+ * dense direct linear solver. For the linear model, the exact (constant)
+ * Jacobian, obtained from gear_model_deriv column by column, and ARKode is
+ * told the problem is linear (one Newton iteration per stage); with a
+ * nonlinear mesh, ARKode's difference-quotient Jacobian and full Newton. */
 int gear_solve_arkode_implicit(const gear_run *r, gear_row_sink sink,
                                void *ctx, gear_stats *st, char *msg);
 
 /* `arkode-rk4`: ERKStep with the classic RK4 table (built with
  * ARKodeButcherTable_Create; ARKode ships none) at the run's fixed step
- * r->h on the core's grid t = n h, split at corners as the core splits:
- * an independent check of the core's stepper. */
+ * r->h on the core's grid t = n h, one ARKode step per core step, split at
+ * profile corners as the core splits: an independent check of the core's
+ * stepper (for the linear mesh; the core also splits at the nonlinear
+ * mesh's piece changes, which this does not). */
 int gear_solve_arkode_rk4(const gear_run *r, gear_row_sink sink, void *ctx,
                           gear_stats *st, char *msg);
 

@@ -29,10 +29,12 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#if !defined(SUNDIALS_VERSION_MAJOR) || SUNDIALS_VERSION_MAJOR < 6
+/* (Written so that a checker that cannot see the SUNDIALS headers, such as
+ * cppcheck in make lint, does not stop here.) */
+#if defined(SUNDIALS_VERSION_MAJOR) && SUNDIALS_VERSION_MAJOR < 6
 #error "gearc's ARKode solvers need SUNDIALS 6.0 or newer (SUNContext API)"
 #endif
-#if !defined(SUNDIALS_DOUBLE_PRECISION)
+#if defined(SUNDIALS_SINGLE_PRECISION) || defined(SUNDIALS_EXTENDED_PRECISION)
 #error "gearc's ARKode solvers need SUNDIALS built with double sunrealtype"
 #endif
 
@@ -80,6 +82,7 @@ static inline void gear_sun_quiet(SUNContext ctx, void *mem, gear_stepper k)
 #if GEAR_ARKODE_SHARED_API
 
 #define GEAR_ARK(k, fn) ((void)(k), ARKode##fn)
+#define GEAR_ARK_LS(fn) ARKode##fn /* ARKStep's implicit-solver calls */
 
 static inline char *gear_sun_flag_name(gear_stepper k, long flag)
 {
@@ -96,6 +99,7 @@ static inline void gear_sun_free(gear_stepper k, void **mem)
 #else /* 6.x, 7.0: stepper-specific functions */
 
 #define GEAR_ARK(k, fn) ((k) == GEAR_ERKSTEP ? ERKStep##fn : ARKStep##fn)
+#define GEAR_ARK_LS(fn) ARKStep##fn /* ARKStep's implicit-solver calls */
 
 static inline char *gear_sun_flag_name(gear_stepper k, long flag)
 {
@@ -132,20 +136,10 @@ static inline int gear_sun_rhs_evals(gear_stepper k, void *mem, long *n)
 #endif
 }
 
-/* Implicit-solver counters: Newton iterations, linear-solver setups,
- * Jacobian evaluations. */
-static inline void gear_sun_implicit_stats(void *mem, long *nni, long *nsetups,
-                                           long *njac)
+/* Newton iterations of the implicit solver (ARKStep). */
+static inline int gear_sun_newton_iters(void *mem, long *nni)
 {
-#if GEAR_ARKODE_SHARED_API
-    (void)ARKodeGetNumNonlinSolvIters(mem, nni);
-    (void)ARKodeGetNumLinSolvSetups(mem, nsetups);
-    (void)ARKodeGetNumJacEvals(mem, njac);
-#else
-    (void)ARKStepGetNumNonlinSolvIters(mem, nni);
-    (void)ARKStepGetNumLinSolvSetups(mem, nsetups);
-    (void)ARKStepGetNumJacEvals(mem, njac);
-#endif
+    return GEAR_ARK_LS(GetNumNonlinSolvIters)(mem, nni);
 }
 
 #endif /* GEAR_SUNDIALS_COMPAT_H */

@@ -15,6 +15,7 @@ gear_check_test(test_hil_scd_proto SOURCES test_scd_proto.c LIBS gear_hil LABELS
 gear_check_test(test_hil_candump SOURCES test_candump.c LIBS gear_hil LABELS hil)
 gear_check_test(test_hil_socketcand_server SOURCES test_transport_socketcand.c
   LIBS gear_hil LABELS hil)
+gear_check_test(test_hil_loop SOURCES test_hil_loop.c LIBS gear_hil gear_core LABELS hil)
 
 # Python tests: need the venv (python3 -m venv .venv &&
 # .venv/bin/pip install -r tools/requirements.txt).
@@ -37,3 +38,9 @@ else()
   message(WARNING "HIL Python tests not registered: ${GEARC_PYTHON} missing "
           "(python3 -m venv .venv && .venv/bin/pip install -r tools/requirements.txt)")
 endif()
+
+# Real SocketCAN on vcan (in a QEMU guest where the host kernel has no CAN).
+add_test(NAME hil_vcan_lockstep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_vcan.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:gearc>)
+set_tests_properties(hil_vcan_lockstep PROPERTIES LABELS "hil;vcan;nosan" TIMEOUT 900
+                     SKIP_RETURN_CODE 77)

@@ -23,7 +23,8 @@ static gear_can_frame mk(uint32_t id, uint8_t flags, uint8_t dlc)
     f.id = id;
     f.flags = flags;
     f.dlc = dlc;
-    for (i = 0; i < 8; ++i) f.data[i] = (uint8_t)(0x11u * i);
+    for (i = 0; i < 8; ++i)
+        f.data[i] = (uint8_t)(0x11u * i);
     return f;
 }
 
@@ -31,7 +32,8 @@ START_TEST(test_format_lines)
 {
     char buf[128];
     gear_can_frame f = mk(0x110, 0, 8);
-    size_t n = gear_candump_format(buf, sizeof buf, 1700000000u, 42u, "vcan0", &f);
+    size_t n =
+        gear_candump_format(buf, sizeof buf, 1700000000u, 42u, "vcan0", &f);
     ck_assert_str_eq(buf, "(1700000000.000042) vcan0 110#0011223344556677\n");
     ck_assert_uint_eq(n, strlen(buf));
     f = mk(0x5, 0, 0);
@@ -45,7 +47,8 @@ START_TEST(test_format_lines)
     ck_assert_str_eq(buf, "(0000000001.000000) vcan0 123#R\n");
     f = mk(0x4, GEAR_CAN_FLAG_ERR, 8);
     gear_candump_format(buf, sizeof buf, 1u, 0u, "vcan0", &f);
-    ck_assert_str_eq(buf, "(0000000001.000000) vcan0 20000004#0011223344556677\n");
+    ck_assert_str_eq(buf,
+                     "(0000000001.000000) vcan0 20000004#0011223344556677\n");
     ck_assert_uint_eq(gear_candump_format(buf, 20, 1u, 0u, "vcan0", &f), 0);
 }
 END_TEST
@@ -88,7 +91,8 @@ START_TEST(test_log_open_errors)
 {
     char err[256];
     gear_candump_log log;
-    ck_assert_int_eq(gear_candump_open(&log, "/nonexistent-dir/x.log", err, sizeof err), -1);
+    ck_assert_int_eq(
+        gear_candump_open(&log, "/nonexistent-dir/x.log", err, sizeof err), -1);
     ck_assert_ptr_nonnull(strstr(err, "/nonexistent-dir/x.log"));
 }
 END_TEST
@@ -103,7 +107,8 @@ START_TEST(test_log_write_failure)
     gear_can_frame f = mk(0x100, 0, 8);
     int fd = mkstemp(path), i;
     FILE *full = fopen("/dev/full", "w");
-    if (full == NULL) return; /* no /dev/full here */
+    if (full == NULL)
+        return; /* no /dev/full here */
     close(fd);
     unlink(path);
     snprintf(final, sizeof final, "%s.log", path);
@@ -111,7 +116,8 @@ START_TEST(test_log_write_failure)
     snprintf(tmp, sizeof tmp, "%s", log.tmp_path);
     fclose(log.fh);
     log.fh = full;
-    for (i = 0; i < 5000; ++i) gear_candump_write(&log, "vcan0", &f);
+    for (i = 0; i < 5000; ++i)
+        gear_candump_write(&log, "vcan0", &f);
     ck_assert_int_eq(gear_candump_close(&log, err, sizeof err), -1);
     ck_assert_ptr_nonnull(strstr(err, "write failed"));
     ck_assert_int_ne(access(final, F_OK), 0);

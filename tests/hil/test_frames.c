@@ -49,9 +49,12 @@ static int nrows;
 
 static int hexval(int c)
 {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= '0' && c <= '9')
+        return c - '0';
+    if (c >= 'A' && c <= 'F')
+        return c - 'A' + 10;
+    if (c >= 'a' && c <= 'f')
+        return c - 'a' + 10;
     return -1;
 }
 
@@ -73,7 +76,8 @@ static void parse_row(char *line, int lineno, vec_row *r)
     while (nf < 9) {
         field[nf++] = p;
         s = strchr(p, ',');
-        if (s == NULL) break;
+        if (s == NULL)
+            break;
         *s = '\0';
         p = s + 1;
     }
@@ -84,7 +88,8 @@ static void parse_row(char *line, int lineno, vec_row *r)
     r->id = (unsigned)strtoul(field[3], NULL, 16);
     copy_field(r->flags, sizeof r->flags, field[4]);
     r->dlc = (unsigned)atoi(field[5]);
-    ck_assert_msg(r->dlc <= 8 && strlen(field[6]) == 2 * r->dlc, "line %d: data", lineno);
+    ck_assert_msg(r->dlc <= 8 && strlen(field[6]) == 2 * r->dlc,
+                  "line %d: data", lineno);
     for (i = 0; i < r->dlc; ++i) {
         int hi = hexval(field[6][2 * i]), lo = hexval(field[6][2 * i + 1]);
         ck_assert(hi >= 0 && lo >= 0);
@@ -95,7 +100,8 @@ static void parse_row(char *line, int lineno, vec_row *r)
     while (*p != '\0' && *p != '\n' && *p != '\r') {
         char *eq = strchr(p, '=');
         char *end;
-        ck_assert_msg(eq != NULL && r->nsig < MAX_SIG, "line %d: signals", lineno);
+        ck_assert_msg(eq != NULL && r->nsig < MAX_SIG, "line %d: signals",
+                      lineno);
         *eq = '\0';
         end = eq + 1 + strcspn(eq + 1, ";\r\n");
         copy_field(r->sig_name[r->nsig], sizeof r->sig_name[0], p);
@@ -116,13 +122,16 @@ static void load_vectors(void)
     FILE *fh;
     char line[1024];
     int lineno = 0;
-    if (nrows > 0) return;
-    if (path == NULL || *path == '\0') path = GEAR_HIL_VECTORS_DEFAULT;
+    if (nrows > 0)
+        return;
+    if (path == NULL || *path == '\0')
+        path = GEAR_HIL_VECTORS_DEFAULT;
     fh = fopen(path, "r");
     ck_assert_msg(fh != NULL, "cannot open vectors %s", path);
     while (fgets(line, sizeof line, fh) != NULL) {
         ++lineno;
-        if (line[0] == '#' || strncmp(line, "group,", 6) == 0) continue;
+        if (line[0] == '#' || strncmp(line, "group,", 6) == 0)
+            continue;
         ck_assert(nrows < MAX_ROWS);
         parse_row(line, lineno, &rows[nrows++]);
     }
@@ -134,7 +143,8 @@ static const char *sig(const vec_row *r, const char *name)
 {
     int i;
     for (i = 0; i < r->nsig; ++i) {
-        if (strcmp(r->sig_name[i], name) == 0) return r->sig_val[i];
+        if (strcmp(r->sig_name[i], name) == 0)
+            return r->sig_val[i];
     }
     ck_abort_msg("line %d: no signal %s", r->line, name);
     return NULL;
@@ -143,9 +153,12 @@ static const char *sig(const vec_row *r, const char *name)
 static double sigd(const vec_row *r, const char *name)
 {
     const char *v = sig(r, name);
-    if (strcmp(v, "NaN") == 0) return (double)NAN;
-    if (strcmp(v, "PosInf") == 0) return (double)INFINITY;
-    if (strcmp(v, "NegInf") == 0) return -(double)INFINITY;
+    if (strcmp(v, "NaN") == 0)
+        return (double)NAN;
+    if (strcmp(v, "PosInf") == 0)
+        return (double)INFINITY;
+    if (strcmp(v, "NegInf") == 0)
+        return -(double)INFINITY;
     return strtod(v, NULL);
 }
 
@@ -154,10 +167,12 @@ static long sigl(const vec_row *r, const char *name)
     return strtol(sig(r, name), NULL, 10);
 }
 
-static void same_double(const vec_row *r, const char *what, double got, double want)
+static void same_double(const vec_row *r, const char *what, double got,
+                        double want)
 {
     if (isnan(want)) {
-        ck_assert_msg(isnan(got), "line %d %s: got %.17g want NaN", r->line, what, got);
+        ck_assert_msg(isnan(got), "line %d %s: got %.17g want NaN", r->line,
+                      what, got);
         return;
     }
     ck_assert_msg(memcmp(&got, &want, sizeof got) == 0,
@@ -168,16 +183,17 @@ static void same_bytes(const vec_row *r, const uint8_t *got)
 {
     unsigned i;
     for (i = 0; i < r->dlc; ++i) {
-        ck_assert_msg(got[i] == r->data[i], "line %d (%s %s): byte %u is %02X, vector %02X",
-                      r->line, r->group, r->message, i, got[i], r->data[i]);
+        ck_assert_msg(got[i] == r->data[i],
+                      "line %d (%s %s): byte %u is %02X, vector %02X", r->line,
+                      r->group, r->message, i, got[i], r->data[i]);
     }
 }
 
 static int body_of(const char *message, const char *prefix)
 {
     size_t n = strlen(prefix);
-    if (strncmp(message, prefix, n) == 0 && message[n] >= '1' && message[n] <= '4' &&
-        message[n + 1] == '\0') {
+    if (strncmp(message, prefix, n) == 0 && message[n] >= '1' &&
+        message[n] <= '4' && message[n + 1] == '\0') {
         return message[n] - '0';
     }
     return 0;
@@ -187,9 +203,16 @@ static int body_of(const char *message, const char *prefix)
 
 START_TEST(test_crc_autosar_examples)
 {
-    static const struct { const char *hex; uint8_t crc; } ex[] = {
-        {"00000000", 0x59}, {"F20183", 0x37}, {"0FAA0055", 0x79}, {"00FF5511", 0xB8},
-        {"332255AABBCCDDEEFF", 0xCB}, {"926B55", 0x8C}, {"FFFFFFFF", 0x74}};
+    static const struct {
+        const char *hex;
+        uint8_t crc;
+    } ex[] = {{"00000000", 0x59},
+              {"F20183", 0x37},
+              {"0FAA0055", 0x79},
+              {"00FF5511", 0xB8},
+              {"332255AABBCCDDEEFF", 0xCB},
+              {"926B55", 0x8C},
+              {"FFFFFFFF", 0x74}};
     size_t k, i;
     uint8_t buf[16];
     ck_assert_uint_eq(gear_crc8_j1850((const uint8_t *)"123456789", 9), 0x4B);
@@ -197,7 +220,8 @@ START_TEST(test_crc_autosar_examples)
     for (k = 0; k < sizeof ex / sizeof ex[0]; ++k) {
         size_t n = strlen(ex[k].hex) / 2;
         for (i = 0; i < n; ++i) {
-            buf[i] = (uint8_t)(hexval(ex[k].hex[2 * i]) * 16 + hexval(ex[k].hex[2 * i + 1]));
+            buf[i] = (uint8_t)(hexval(ex[k].hex[2 * i]) * 16 +
+                               hexval(ex[k].hex[2 * i + 1]));
         }
         ck_assert_uint_eq(gear_crc8_j1850(buf, n), ex[k].crc);
     }
@@ -230,7 +254,8 @@ START_TEST(test_vectors_pack_unpack)
         uint8_t out[8];
         int canon = strcmp(r->group, "pack") == 0;
         int body;
-        if (!canon && strcmp(r->group, "encode") != 0) continue;
+        if (!canon && strcmp(r->group, "encode") != 0)
+            continue;
         memset(out, 0xEE, sizeof out);
         ck_assert_uint_eq(r->dlc, 8);
         if (strcmp(r->message, "GearCmd") == 0) {
@@ -258,11 +283,18 @@ START_TEST(test_vectors_pack_unpack)
             m.tick = (uint32_t)strtoul(sig(r, "Status_Tick"), NULL, 10);
             m.echo_counter = (uint8_t)sigl(r, "Status_EchoCounter");
             m.cmd_seen = (uint8_t)sigl(r, "Status_CmdSeen");
-            m.flags = (uint8_t)((sigl(r, "Status_WatchdogTripped") ? GEAR_STATUS_WATCHDOG : 0u) |
-                                (sigl(r, "Status_Overrun") ? GEAR_STATUS_OVERRUN : 0u) |
-                                (sigl(r, "Status_FrameError") ? GEAR_STATUS_FRAME_ERROR : 0u) |
-                                (sigl(r, "Status_Lockstep") ? GEAR_STATUS_LOCKSTEP : 0u) |
-                                (sigl(r, "Status_RtActive") ? GEAR_STATUS_RT : 0u));
+            m.flags =
+                (uint8_t)((sigl(r, "Status_WatchdogTripped")
+                               ? GEAR_STATUS_WATCHDOG
+                               : 0u) |
+                          (sigl(r, "Status_Overrun") ? GEAR_STATUS_OVERRUN
+                                                     : 0u) |
+                          (sigl(r, "Status_FrameError")
+                               ? GEAR_STATUS_FRAME_ERROR
+                               : 0u) |
+                          (sigl(r, "Status_Lockstep") ? GEAR_STATUS_LOCKSTEP
+                                                      : 0u) |
+                          (sigl(r, "Status_RtActive") ? GEAR_STATUS_RT : 0u));
             m.bad_frames = (uint8_t)sigl(r, "Status_BadFrames");
             m.overruns = (uint8_t)sigl(r, "Status_Overruns");
             gear_status_pack(&m, out);
@@ -277,7 +309,8 @@ START_TEST(test_vectors_pack_unpack)
         } else if ((body = body_of(r->message, "GearAngle")) != 0) {
             char an[32], rn[32];
             gear_angle_msg m, u;
-            ck_assert_uint_eq(r->id, GEAR_CAN_BASE_DEFAULT + GEAR_OFS_ANGLE1 + (unsigned)body - 1);
+            ck_assert_uint_eq(r->id, GEAR_CAN_BASE_DEFAULT + GEAR_OFS_ANGLE1 +
+                                         (unsigned)body - 1);
             sprintf(an, "Theta%d_Angle", body);
             sprintf(rn, "Theta%d_Rev", body);
             gear_angle_from_signals(sigd(r, an), (int32_t)sigl(r, rn), &m);
@@ -290,14 +323,19 @@ START_TEST(test_vectors_pack_unpack)
             const char *a, *b;
             float fa, fb;
             if (strcmp(r->message, "GearRate12") == 0) {
-                a = "Omega1"; b = "Omega2";
-                ck_assert_uint_eq(r->id, GEAR_CAN_BASE_DEFAULT + GEAR_OFS_RATE12);
+                a = "Omega1";
+                b = "Omega2";
+                ck_assert_uint_eq(r->id,
+                                  GEAR_CAN_BASE_DEFAULT + GEAR_OFS_RATE12);
             } else if (strcmp(r->message, "GearRate34") == 0) {
-                a = "Omega3"; b = "Omega4";
-                ck_assert_uint_eq(r->id, GEAR_CAN_BASE_DEFAULT + GEAR_OFS_RATE34);
+                a = "Omega3";
+                b = "Omega4";
+                ck_assert_uint_eq(r->id,
+                                  GEAR_CAN_BASE_DEFAULT + GEAR_OFS_RATE34);
             } else {
                 ck_assert_str_eq(r->message, "GearMesh");
-                a = "Mesh_Deflection"; b = "Mesh_Force";
+                a = "Mesh_Deflection";
+                b = "Mesh_Force";
                 ck_assert_uint_eq(r->id, GEAR_CAN_BASE_DEFAULT + GEAR_OFS_MESH);
             }
             gear_f32x2_pack(sigd(r, a), sigd(r, b), out);
@@ -322,16 +360,20 @@ START_TEST(test_vectors_theta_split)
         const vec_row *r = &rows[i];
         gear_angle_msg m;
         uint8_t out[8];
-        if (strcmp(r->group, "theta") != 0) continue;
+        if (strcmp(r->group, "theta") != 0)
+            continue;
         gear_angle_split(sigd(r, "theta"), &m);
-        ck_assert_msg(m.rev == (int32_t)sigl(r, "rev"), "line %d: rev %ld", r->line, (long)m.rev);
+        ck_assert_msg(m.rev == (int32_t)sigl(r, "rev"), "line %d: rev %ld",
+                      r->line, (long)m.rev);
         ck_assert_msg(m.angle_raw == (uint32_t)strtoul(sig(r, "raw"), NULL, 10),
                       "line %d: raw %lu", r->line, (unsigned long)m.angle_raw);
         gear_angle_pack(&m, out);
         same_bytes(r, out);
-        /* join gives the angle back within half an LSB (+ rounding of 2 pi rev) */
+        /* join gives the angle back within half an LSB (+ rounding of 2 pi rev)
+         */
         ck_assert(fabs(gear_angle_join(&m) - sigd(r, "theta")) <=
-                  0.5 * GEAR_ANGLE_SCALE + 1e-15 * fabs(sigd(r, "theta")) + 1e-18);
+                  0.5 * GEAR_ANGLE_SCALE + 1e-15 * fabs(sigd(r, "theta")) +
+                      1e-18);
         ++checked;
     }
     ck_assert_int_ge(checked, 10);
@@ -349,7 +391,8 @@ START_TEST(test_vectors_decode_sequences)
         gear_can_frame f;
         gear_cmd c;
         gear_rx_status st;
-        if (strcmp(r->group, "decode") != 0) continue;
+        if (strcmp(r->group, "decode") != 0)
+            continue;
         if (r->seq != seq) {
             gear_cmd_rx_init(&rx, GEAR_CAN_BASE_DEFAULT);
             seq = r->seq;
@@ -375,7 +418,8 @@ START_TEST(test_vectors_decode_sequences)
     }
     ck_assert_int_ge(checked, 30);
     for (i = 0; i < GEAR_RX_KIND_COUNT; ++i) {
-        ck_assert_msg(kinds_seen[i] > 0, "no vector of kind %s", gear_rx_status_name(i));
+        ck_assert_msg(kinds_seen[i] > 0, "no vector of kind %s",
+                      gear_rx_status_name(i));
     }
 }
 END_TEST
@@ -394,7 +438,8 @@ START_TEST(test_counter_helpers)
     ck_assert_int_eq(gear_counter_check(&rx, 13), GEAR_RX_OK);
     gear_cmd_rx_resync(&rx);
     ck_assert_int_eq(gear_counter_check(&rx, 2), GEAR_RX_OK);
-    ck_assert_int_eq(gear_counter_check(&rx, 0x13), GEAR_RX_OK); /* high bits ignored */
+    ck_assert_int_eq(gear_counter_check(&rx, 0x13),
+                     GEAR_RX_OK); /* high bits ignored */
 }
 END_TEST
 
@@ -404,9 +449,12 @@ START_TEST(test_torque_raw)
     ck_assert_int_eq(gear_torque_to_raw(-35.0), -350000);
     ck_assert_int_eq(gear_torque_to_raw(1e300), (int32_t)GEAR_TORQUE_RAW_SAT);
     ck_assert_int_eq(gear_torque_to_raw(-1e300), -(int32_t)GEAR_TORQUE_RAW_SAT);
-    ck_assert_int_eq(gear_torque_to_raw((double)NAN), (int32_t)GEAR_TORQUE_RAW_NAN);
-    ck_assert_int_eq(gear_torque_to_raw((double)INFINITY), (int32_t)GEAR_TORQUE_RAW_POSINF);
-    ck_assert_int_eq(gear_torque_to_raw(-(double)INFINITY), (int32_t)GEAR_TORQUE_RAW_NEGINF);
+    ck_assert_int_eq(gear_torque_to_raw((double)NAN),
+                     (int32_t)GEAR_TORQUE_RAW_NAN);
+    ck_assert_int_eq(gear_torque_to_raw((double)INFINITY),
+                     (int32_t)GEAR_TORQUE_RAW_POSINF);
+    ck_assert_int_eq(gear_torque_to_raw(-(double)INFINITY),
+                     (int32_t)GEAR_TORQUE_RAW_NEGINF);
     ck_assert(isnan(gear_torque_from_raw((int32_t)GEAR_TORQUE_RAW_NAN)));
     ck_assert(isinf(gear_torque_from_raw((int32_t)GEAR_TORQUE_RAW_POSINF)));
     ck_assert(gear_torque_from_raw(-5000000) == -500.0);
@@ -436,11 +484,13 @@ START_TEST(test_state_frames_base_shift)
     gear_state_frames_pack(&m, base, fr);
     ck_assert_uint_eq(fr[0].id, base + GEAR_OFS_STATUS);
     for (k = 0; k < GEAR_STATE_FRAME_COUNT; ++k) {
-        ck_assert_uint_eq(fr[k].id, base + 0x10u + (uint32_t)k); /* ID order = send order */
+        ck_assert_uint_eq(
+            fr[k].id, base + 0x10u + (uint32_t)k); /* ID order = send order */
         ck_assert_uint_eq(fr[k].dlc, 8);
         ck_assert_uint_eq(fr[k].flags, 0);
         ck_assert_int_eq(gear_state_frame_unpack(&fr[k], base, &u), 0x10 + k);
-        ck_assert_int_eq(gear_state_frame_unpack(&fr[k], GEAR_CAN_BASE_DEFAULT, &u), -1);
+        ck_assert_int_eq(
+            gear_state_frame_unpack(&fr[k], GEAR_CAN_BASE_DEFAULT, &u), -1);
     }
     ck_assert_uint_eq(u.status.tick, 4242);
     ck_assert_uint_eq(u.status.flags, m.status.flags);

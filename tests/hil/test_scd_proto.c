@@ -39,35 +39,56 @@ START_TEST(test_send_variants)
 {
     gear_scd_msg m;
     size_t used;
-    ck_assert_int_eq(parse_str("< send 1ABCDEF0 2 1 2 >", &m, &used), GEAR_SCD_SEND);
+    ck_assert_int_eq(parse_str("< send 1ABCDEF0 2 1 2 >", &m, &used),
+                     GEAR_SCD_SEND);
     ck_assert_uint_eq(m.frame.flags, GEAR_CAN_FLAG_EFF);
     ck_assert_uint_eq(m.frame.id, 0x1ABCDEF0);
     ck_assert_uint_eq(m.frame.dlc, 2);
     ck_assert_int_eq(parse_str("< send 7FF 0 >", &m, &used), GEAR_SCD_SEND);
     ck_assert_uint_eq(m.frame.dlc, 0);
-    ck_assert_int_eq(parse_str("< send 100 7 1 2 3 4 5 6 7 >", &m, &used), GEAR_SCD_SEND);
-    ck_assert_uint_eq(m.frame.dlc, 7); /* a wrong DLC is the decoder's business */
+    ck_assert_int_eq(parse_str("< send 100 7 1 2 3 4 5 6 7 >", &m, &used),
+                     GEAR_SCD_SEND);
+    ck_assert_uint_eq(m.frame.dlc,
+                      7); /* a wrong DLC is the decoder's business */
     ck_assert_int_eq(parse_str("<send 1 1 AB>", &m, &used), GEAR_SCD_SEND);
     ck_assert_uint_eq(m.frame.data[0], 0xAB);
-    ck_assert_int_eq(parse_str("<  send\t100  1   a  >", &m, &used), GEAR_SCD_SEND);
+    ck_assert_int_eq(parse_str("<  send\t100  1   a  >", &m, &used),
+                     GEAR_SCD_SEND);
 }
 END_TEST
 
 START_TEST(test_send_errors)
 {
-    static const char *bad[] = {
-        "< send >", "< send 100 >", "< send 800 0 >", "< send 100 9 1 2 3 4 5 6 7 8 9 >",
-        "< send 100 8 1 2 3 >", "< send 100 2 1 2 3 >", "< send 100 1 100 >",
-        "< send 10G 1 1 >", "< send 100 x 1 >", "< send 123456789 1 1 >",
-        "< send 3FFFFFFF 1 1 >", "< send 100 1 -1 >", "< send 100 01 1 >",
-        "< send 100 1 1\x01 >", "< open >", "< open a b >", "< open vcan0vcan0vcan0x >",
-        "< open vc/an >", "< rawmode x >", "< echo echo >", "<>", "<   >", "< SEND 1 0 >",
-        "< \xff >"};
+    static const char *bad[] = {"< send >",
+                                "< send 100 >",
+                                "< send 800 0 >",
+                                "< send 100 9 1 2 3 4 5 6 7 8 9 >",
+                                "< send 100 8 1 2 3 >",
+                                "< send 100 2 1 2 3 >",
+                                "< send 100 1 100 >",
+                                "< send 10G 1 1 >",
+                                "< send 100 x 1 >",
+                                "< send 123456789 1 1 >",
+                                "< send 3FFFFFFF 1 1 >",
+                                "< send 100 1 -1 >",
+                                "< send 100 01 1 >",
+                                "< send 100 1 1\x01 >",
+                                "< open >",
+                                "< open a b >",
+                                "< open vcan0vcan0vcan0x >",
+                                "< open vc/an >",
+                                "< rawmode x >",
+                                "< echo echo >",
+                                "<>",
+                                "<   >",
+                                "< SEND 1 0 >",
+                                "< \xff >"};
     size_t k;
     for (k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
         gear_scd_msg m;
         size_t used;
-        ck_assert_msg(parse_str(bad[k], &m, &used) == GEAR_SCD_BAD, "not BAD: %s", bad[k]);
+        ck_assert_msg(parse_str(bad[k], &m, &used) == GEAR_SCD_BAD,
+                      "not BAD: %s", bad[k]);
         ck_assert_uint_eq(used, strlen(bad[k]));
     }
 }
@@ -83,7 +104,8 @@ START_TEST(test_handshake_words)
     ck_assert_int_eq(parse_str("< echo >", &m, &used), GEAR_SCD_ECHO);
     ck_assert_int_eq(parse_str("< bcmmode >", &m, &used), GEAR_SCD_OTHER);
     ck_assert_str_eq(m.word, "bcmmode");
-    ck_assert_int_eq(parse_str("< add 1 0 123 8 1 2 3 4 5 6 7 8 >", &m, &used), GEAR_SCD_OTHER);
+    ck_assert_int_eq(parse_str("< add 1 0 123 8 1 2 3 4 5 6 7 8 >", &m, &used),
+                     GEAR_SCD_OTHER);
     ck_assert_str_eq(m.word, "add");
 }
 END_TEST
@@ -98,9 +120,12 @@ START_TEST(test_stream_of_messages)
     for (;;) {
         gear_scd_kind k = gear_scd_parse(s + pos, len - pos, &m, &used);
         pos += used;
-        if (k == GEAR_SCD_NEED_MORE) break;
-        if (k == GEAR_SCD_SEND) ++sends;
-        if (k == GEAR_SCD_ECHO) ++echoes;
+        if (k == GEAR_SCD_NEED_MORE)
+            break;
+        if (k == GEAR_SCD_SEND)
+            ++sends;
+        if (k == GEAR_SCD_ECHO)
+            ++echoes;
     }
     ck_assert_int_eq(sends, 2);
     ck_assert_int_eq(echoes, 1);
@@ -124,10 +149,12 @@ START_TEST(test_garbage_and_resync)
     ck_assert_uint_eq(used, 0);
     ck_assert_int_eq(parse_str("  < echo", &m, &used), GEAR_SCD_NEED_MORE);
     ck_assert_uint_eq(used, 2);
-    ck_assert_int_eq(parse_str("< a\0b >", &m, &used), GEAR_SCD_NEED_MORE); /* strlen stops */
+    ck_assert_int_eq(parse_str("< a\0b >", &m, &used),
+                     GEAR_SCD_NEED_MORE); /* strlen stops */
     {
         const char nul[] = {'<', ' ', 'e', '\0', ' ', '>'};
-        ck_assert_int_eq(gear_scd_parse(nul, sizeof nul, &m, &used), GEAR_SCD_BAD);
+        ck_assert_int_eq(gear_scd_parse(nul, sizeof nul, &m, &used),
+                         GEAR_SCD_BAD);
         ck_assert_uint_eq(used, sizeof nul);
     }
 }
@@ -141,19 +168,23 @@ START_TEST(test_length_bound)
     memset(buf, 'a', sizeof buf);
     buf[0] = '<';
     /* an unterminated message shorter than the limit waits for more */
-    ck_assert_int_eq(gear_scd_parse(buf, GEAR_SCD_MAX_MSG - 1, &m, &used), GEAR_SCD_NEED_MORE);
+    ck_assert_int_eq(gear_scd_parse(buf, GEAR_SCD_MAX_MSG - 1, &m, &used),
+                     GEAR_SCD_NEED_MORE);
     /* at the limit it is garbage, dropped whole (no '<' follows) */
-    ck_assert_int_eq(gear_scd_parse(buf, GEAR_SCD_MAX_MSG, &m, &used), GEAR_SCD_GARBAGE);
+    ck_assert_int_eq(gear_scd_parse(buf, GEAR_SCD_MAX_MSG, &m, &used),
+                     GEAR_SCD_GARBAGE);
     ck_assert_uint_eq(used, GEAR_SCD_MAX_MSG);
     /* up to the next '<' when one follows */
     buf[200] = '<';
-    ck_assert_int_eq(gear_scd_parse(buf, sizeof buf, &m, &used), GEAR_SCD_GARBAGE);
+    ck_assert_int_eq(gear_scd_parse(buf, sizeof buf, &m, &used),
+                     GEAR_SCD_GARBAGE);
     ck_assert_uint_eq(used, 200);
     /* exactly at the limit including '>' is still a message */
     memset(buf, ' ', sizeof buf);
     memcpy(buf, "< echo", 6);
     buf[GEAR_SCD_MAX_MSG - 1] = '>';
-    ck_assert_int_eq(gear_scd_parse(buf, GEAR_SCD_MAX_MSG, &m, &used), GEAR_SCD_ECHO);
+    ck_assert_int_eq(gear_scd_parse(buf, GEAR_SCD_MAX_MSG, &m, &used),
+                     GEAR_SCD_ECHO);
     ck_assert_uint_eq(used, GEAR_SCD_MAX_MSG);
 }
 END_TEST
@@ -189,7 +220,8 @@ START_TEST(test_random_input_is_total)
                 break;
             }
             ck_assert_uint_gt(used, 0);
-            if (k == GEAR_SCD_SEND) ck_assert_uint_le(m.frame.dlc, 8);
+            if (k == GEAR_SCD_SEND)
+                ck_assert_uint_le(m.frame.dlc, 8);
             pos += used;
         }
     }

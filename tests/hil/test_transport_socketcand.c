@@ -51,7 +51,8 @@ static int connect_to(unsigned port)
 }
 
 /* Drive the server for ms milliseconds; frames go to out (up to max). */
-static int pump(gear_transport *t, int ms, gear_can_frame *out, int max, double *worst)
+static int pump(gear_transport *t, int ms, gear_can_frame *out, int max,
+                double *worst)
 {
     double end = now_s() + 1e-3 * ms;
     int n = 0;
@@ -60,10 +61,12 @@ static int pump(gear_transport *t, int ms, gear_can_frame *out, int max, double 
         double t0 = now_s(), dt;
         int r = gear_transport_recv(t, &f);
         dt = now_s() - t0;
-        if (worst != NULL && dt > *worst) *worst = dt;
+        if (worst != NULL && dt > *worst)
+            *worst = dt;
         ck_assert_int_ge(r, 0);
         if (r == 1) {
-            if (out != NULL && n < max) out[n] = f;
+            if (out != NULL && n < max)
+                out[n] = f;
             ++n;
         } else {
             struct pollfd p[4];
@@ -75,7 +78,8 @@ static int pump(gear_transport *t, int ms, gear_can_frame *out, int max, double 
 }
 
 /* Read what the server sent within ms (NUL-terminated, up to cap-1). */
-static size_t client_read(int fd, char *buf, size_t cap, gear_transport *t, int ms)
+static size_t client_read(int fd, char *buf, size_t cap, gear_transport *t,
+                          int ms)
 {
     size_t len = 0;
     double end = now_s() + 1e-3 * ms;
@@ -84,9 +88,11 @@ static size_t client_read(int fd, char *buf, size_t cap, gear_transport *t, int 
         (void)gear_transport_recv(t, &(gear_can_frame){0});
         if (poll(&p, 1, 1) == 1) {
             ssize_t n = recv(fd, buf + len, cap - 1 - len, 0);
-            if (n <= 0) break;
+            if (n <= 0)
+                break;
             len += (size_t)n;
-            if (buf[len - 1] == '>') break; /* a complete reply */
+            if (buf[len - 1] == '>')
+                break; /* a complete reply */
         }
     }
     buf[len] = '\0';
@@ -107,8 +113,9 @@ static gear_transport *open_server(void)
 {
     gear_transport *t = NULL;
     char err[256];
-    ck_assert_msg(gear_transport_open(&t, "socketcand:127.0.0.1:0", err, sizeof err) == 0,
-                  "%s", err);
+    ck_assert_msg(
+        gear_transport_open(&t, "socketcand:127.0.0.1:0", err, sizeof err) == 0,
+        "%s", err);
     ck_assert_str_eq(t->kind, "socketcand");
     ck_assert_ptr_nonnull(strstr(t->describe, "127.0.0.1:"));
     return t;
@@ -178,7 +185,8 @@ START_TEST(test_grace_period_releases)
     f.id = 0x111;
     f.dlc = 8;
     pump(t, GEAR_SCD_TX_GRACE_MS + 20, NULL, 0, NULL);
-    ck_assert_int_eq(gear_transport_send(t, &f), 0); /* free-running: after the grace */
+    ck_assert_int_eq(gear_transport_send(t, &f),
+                     0); /* free-running: after the grace */
     gear_transport_flush(t);
     client_read(fd, buf, sizeof buf, t, 50);
     ck_assert(strncmp(buf, "< frame 111 ", 12) == 0);
@@ -195,8 +203,8 @@ START_TEST(test_burst_10000)
     int fd = handshake(t), i, got = 0, next = 0;
     double end;
     for (i = 0; i < 10000; ++i) {
-        len += (size_t)sprintf(big + len, "< send 100 8 %x %x 0 0 0 0 0 0 >", i & 0xFF,
-                               (i >> 8) & 0xFF);
+        len += (size_t)sprintf(big + len, "< send 100 8 %x %x 0 0 0 0 0 0 >",
+                               i & 0xFF, (i >> 8) & 0xFF);
     }
     /* write and read at once: the server must push back, not drop */
     {
@@ -208,7 +216,8 @@ START_TEST(test_burst_10000)
         gear_can_frame f;
         if (off < len) {
             ssize_t w = send(fd, big + off, len - off, MSG_DONTWAIT);
-            if (w > 0) off += (size_t)w;
+            if (w > 0)
+                off += (size_t)w;
         }
         while (gear_transport_recv(t, &f) == 1) {
             int v = f.data[0] | (f.data[1] << 8);
@@ -254,12 +263,16 @@ START_TEST(test_port_in_use)
     ck_assert_ptr_null(t2);
     ck_assert_msg(strstr(err, "already in use") != NULL, "%s", err);
     gear_transport_close(t);
-    ck_assert_int_eq(gear_transport_open(&t2, "socketcand:127.0.0.1:x", err, sizeof err), -2);
+    ck_assert_int_eq(
+        gear_transport_open(&t2, "socketcand:127.0.0.1:x", err, sizeof err),
+        -2);
     ck_assert_ptr_nonnull(strstr(err, "PORT"));
     ck_assert_int_eq(gear_transport_open(&t2, "bogus:1", err, sizeof err), -2);
     ck_assert_ptr_nonnull(strstr(err, "unknown transport"));
-    ck_assert_int_eq(gear_transport_open(&t2, "socketcand:no.such.host.invalid:5", err,
-                                         sizeof err), -1);
+    ck_assert_int_eq(gear_transport_open(&t2,
+                                         "socketcand:no.such.host.invalid:5",
+                                         err, sizeof err),
+                     -1);
 }
 END_TEST
 
@@ -270,13 +283,15 @@ START_TEST(test_garbage_stall_slow_reader)
     gear_can_frame f, got[2];
     double worst = 0.0, t0;
     int fd = handshake(t), i, dropped = 0;
-    memset(junk, 'x', sizeof junk);
-    for (i = 0; i < 3; ++i) client_send(fd, junk);
+    memset(junk, 'x', sizeof junk - 1);
+    junk[sizeof junk - 1] = '\0';
+    for (i = 0; i < 3; ++i)
+        client_send(fd, junk);
     client_send(fd, "<<<<<<<<< send 100 0 >");
     /* stall in the middle of a message */
     client_send(fd, "< send 100 8 1 2 3");
     ck_assert_int_eq(pump(t, 200, got, 2, &worst), 1);
-    ck_assert_uint_ge(t->stats.garbage_bytes, 60000);
+    ck_assert_uint_ge(t->stats.garbage_bytes, 59997);
     ck_assert_uint_ge(t->stats.proto_errors, 8);
     /* never blocking: a blocked call would hang here; allow for preemption */
     ck_assert_msg(worst < 0.05, "a recv call took %.3f ms", worst * 1e3);
@@ -291,8 +306,10 @@ START_TEST(test_garbage_stall_slow_reader)
     for (i = 0; i < 200000; ++i) {
         double a = now_s();
         dropped += gear_transport_send(t, &f);
-        if ((i & 7) == 7) gear_transport_flush(t);
-        if (now_s() - a > worst) worst = now_s() - a;
+        if ((i & 7) == 7)
+            gear_transport_flush(t);
+        if (now_s() - a > worst)
+            worst = now_s() - a;
     }
     ck_assert_msg(now_s() - t0 < 5.0, "200000 sends took %.2f s", now_s() - t0);
     ck_assert_int_gt(dropped, 0);

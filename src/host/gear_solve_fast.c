@@ -1,0 +1,277 @@
+/* gear_solve_fast.c - batch solvers on the fast paths of the linear model
+ * (RK4 propagator, exact discretisation), the --check figures and the
+ * exporter of the exact step's matrices (gear_solve_fast.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "gear_solve_fast.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Rows at k output_dt, steps_per_row steps of the stepper between them. */
+static int run_rows(const gear_run *r, gear_discrete *ds, uint64_t per_row,
+                    const char *name, gear_row_sink sink, void *ctx,
+                    char *msg)
+{
+    gear_row row;
+    uint64_t k, i;
+    for (k = 0; k < r->n_rows; ++k) {
+        if (k > 0) {
+            for (i = 0; i < per_row; ++i) {
+                gear_discrete_step(ds);
+            }
+            if (!gear_state_finite(&ds->s)) {
+                snprintf(msg, GEAR_CASE_MSG,
+                         "%s: the solution went non-finite by t = %.6g s", name,
+                         gear_run_row_time(r, k));
+                return 1;
+            }
+        }
+        gear_run_row(r, &ds->s, gear_run_row_time(r, k), &row);
+        if (sink(ctx, &row) != 0) {
+            snprintf(msg, GEAR_CASE_MSG, "output failed at t = %.6g s", row.t);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int gear_solve_rk4_fast(const gear_run *r, gear_row_sink sink, void *ctx,
+                        gear_stats *st, char *msg)
+{
+    gear_discrete ds;
+    int err;
+    if (!gear_model_is_linear(&r->model)) {
+        return gear_solve_rk4(r, sink, ctx, st, msg);
+    }
+    err = gear_discrete_init(&ds, &r->model, &r->s0, r->h, 0.0,
+                             GEAR_DISCRETE_RK4);
+    if (err != GEAR_OK) {
+        snprintf(msg, GEAR_CASE_MSG, "rk4: %s", gear_strerror(err));
+        return 1;
+    }
+    snprintf(st->desc, sizeof st->desc,
+             "rk4 (propagator matrix), h = %.6g s (%llu per output, "
+             "h |lambda_max| = %.3g)",
+             r->h, (unsigned long long)r->steps_per_row,
+             r->h * r->model.lambda_max);
+    if (run_rows(r, &ds, r->steps_per_row, "rk4", sink, ctx, msg) != 0) {
+        return 1;
+    }
+    st->steps = (long)ds.n;
+    st->rhs_evals = 0;
+    return 0;
+}
+
+double gear_exact_step(const gear_run *r)
+{
+    return r->c->dt > 0.0 ? r->h : r->c->output_dt;
+}
+
+int gear_solve_exact(const gear_run *r, gear_row_sink sink, void *ctx,
+                     gear_stats *st, char *msg)
+{
+    gear_discrete ds;
+    const double h = gear_exact_step(r);
+    const uint64_t per_row = (uint64_t)floor(r->c->output_dt / h + 0.5);
+    int err;
+    if (!gear_model_is_linear(&r->model)) {
+        snprintf(msg, GEAR_CASE_MSG,
+                 "exact: needs the linear model (constant mesh stiffness, no "
+                 "backlash); use rk4 or arkode");
+        return 1;
+    }
+    err = gear_discrete_init(&ds, &r->model, &r->s0, h, 0.0,
+                             GEAR_DISCRETE_EXACT);
+    if (err != GEAR_OK) {
+        snprintf(msg, GEAR_CASE_MSG, "exact: %s", gear_strerror(err));
+        return 1;
+    }
+    snprintf(st->desc, sizeof st->desc,
+             "exact (e^{hA}, first-order hold), h = %.6g s (%llu per output)",
+             h, (unsigned long long)per_row);
+    if (run_rows(r, &ds, per_row, "exact", sink, ctx, msg) != 0) {
+        return 1;
+    }
+    st->steps = (long)ds.n;
+    st->rhs_evals = 0;
+    return 0;
+}
+
+void gear_fast_check(const gear_run *r, FILE *f)
+{
+    gear_discrete_matrices mats;
+    const double he = gear_exact_step(r);
+    if (!gear_model_is_linear(&r->model)) {
+        fprintf(f, "  linear model: no (rk4 is stage-wise; exact unavailable)\n");
+        return;
+    }
+    fprintf(f, "  linear model: yes (rk4 uses the propagator matrix R; "
+               "rk4-stagewise forces the stage-wise core)\n");
+    if (gear_discrete_matrices_compute(&mats, &r->c->p, he,
+                                       GEAR_DISCRETE_EXACT) == GEAR_OK) {
+        fprintf(f,
+                "  exact step h = %.6g s: spectral radius of Phi = e^{hA} "
+                "(vibration block) = %.15g\n",
+                he, gear_discrete_spectral_radius(&mats));
+    }
+    if (gear_discrete_matrices_compute(&mats, &r->c->p, r->h,
+                                       GEAR_DISCRETE_RK4) == GEAR_OK) {
+        const double rho = gear_discrete_spectral_radius(&mats);
+        fprintf(f,
+                "  RK4 step h = %.6g s: spectral radius of R (vibration block) "
+                "= %.15g (%s)\n",
+                r->h, rho, rho <= 1.0 ? "stable" : "above 1: RK4 unstable");
+    }
+}
+
+/* ------------------------------------------------------------ exporter */
+
+static void put_matrix(FILE *f, const char *type, const char *name,
+                       const double *v, int rows, int cols, int is_float,
+                       double diag)
+{
+    int i, j;
+    fprintf(f, "static const %s %s[%d][%d] = {\n", type, name, rows, cols);
+    for (i = 0; i < rows; ++i) {
+        fputs("    {", f);
+        for (j = 0; j < cols; ++j) {
+            const double x = v[i * cols + j] + (i == j ? diag : 0.0);
+            if (is_float) {
+                fprintf(f, "%s%.9ef", j ? ", " : "", (double)(float)x);
+            } else {
+                fprintf(f, "%s%.17e", j ? ", " : "", x);
+            }
+        }
+        fprintf(f, "}%s\n", i + 1 < rows ? "," : "");
+    }
+    fputs("};\n", f);
+}
+
+static void put_block(FILE *f, const char *field, const double *v, int rows,
+                      int cols, int last)
+{
+    int i, j;
+    fprintf(f, "    .%s = {\n", field);
+    for (i = 0; i < rows; ++i) {
+        fputs("        {", f);
+        for (j = 0; j < cols; ++j) {
+            fprintf(f, "%s%.17e", j ? ", " : "", v[i * cols + j]);
+        }
+        fprintf(f, "}%s\n", i + 1 < rows ? "," : "");
+    }
+    fprintf(f, "    }%s\n", last ? "" : ",");
+}
+
+static void write_header(FILE *f, const gear_run *r, long tick_us,
+                         const gear_discrete_matrices *m)
+{
+    const gear_params *p = &r->c->p;
+    static const char *const kinds[2] = {"d", "f"};
+    static const char *const types[2] = {"double", "float"};
+    char name[64];
+    int k;
+    fprintf(f,
+            "/*\n"
+            " * Generated by gearc %s --export-discrete %s --tick-us %ld.\n"
+            " * Exact discretisation of the gear pair (seed eqs. 1-4) for a tick of\n"
+            " * h = %.17g s:\n"
+            " *   x[n+1] = Phi x[n] + Gamma0 u[n] + Gamma1 (u[n+1] - u[n])\n"
+            " *            + Gamma2 (u[n] - 2 u[n+1/2] + u[n+1])\n"
+            " * Torques held for the tick (a CAN command): x[n+1] = Phi x[n] + Gamma0 u[n].\n"
+            " * x: relative coordinates of gear.h: th1 (rad, within one revolution),\n"
+            " *    s1 = th1 - th2 (rad), d = rp th2 - rg th3 (m), s2 = th3 - th4 (rad),\n"
+            " *    w1 (rad/s), v1 = w1 - w2, vd = rp w2 - rg w3 (m/s), v2 = w3 - w4.\n"
+            " * u: (Tin N m, Tout N m, 1): the last column carries the preload fc.\n"
+            " * PHI_MINUS_I = Phi - I to full relative accuracy (a delta-form step\n"
+            " * x += (Phi - I) x + ... keeps float accurate). Spectral radius of Phi's\n"
+            " * vibration block: %.15g.\n"
+            " * Parameters: Im %.17g, Ip %.17g, Ig %.17g, IL %.17g, kc %.17g,\n"
+            " *   qc %.17g, kmb %.17g, qmb %.17g, rp %.17g, rg %.17g, fc %.17g.\n"
+            " * With the gearc core, include gear/gear_discrete.h first and call\n"
+            " *   gear_discrete_init_matrices(&stepper, &model, &s0,\n"
+            " *                               &gearc_discrete_mats, 0.0);\n"
+            " * (no matrix exponential at boot; the model needs the same parameters).\n"
+            " */\n"
+            "#ifndef GEARC_DISCRETE_TICK_H\n#define GEARC_DISCRETE_TICK_H\n\n"
+            "#define GEARC_DISCRETE_TICK_US %ldL\n"
+            "#define GEARC_DISCRETE_H_S %.17g\n\n",
+            GEAR_VERSION_STRING, r->c->path, tick_us, m->h,
+            gear_discrete_spectral_radius(m), p->Im, p->Ip, p->Ig, p->IL, p->kc,
+            p->qc, p->kmb, p->qmb, p->rp, p->rg, p->fc, tick_us, m->h);
+    for (k = 0; k < 2; ++k) {
+        snprintf(name, sizeof name, "gearc_phi_%s", kinds[k]);
+        put_matrix(f, types[k], name, &m->Fm[0][0], GEAR_NX, GEAR_NX, k, 1.0);
+        snprintf(name, sizeof name, "gearc_phi_minus_i_%s", kinds[k]);
+        put_matrix(f, types[k], name, &m->Fm[0][0], GEAR_NX, GEAR_NX, k, 0.0);
+        snprintf(name, sizeof name, "gearc_gamma0_%s", kinds[k]);
+        put_matrix(f, types[k], name, &m->G0[0][0], GEAR_NX, GEAR_NU, k, 0.0);
+        snprintf(name, sizeof name, "gearc_gamma1_%s", kinds[k]);
+        put_matrix(f, types[k], name, &m->G1[0][0], GEAR_NX, GEAR_NU, k, 0.0);
+        snprintf(name, sizeof name, "gearc_gamma2_%s", kinds[k]);
+        put_matrix(f, types[k], name, &m->G2[0][0], GEAR_NX, GEAR_NU, k, 0.0);
+        fputc('\n', f);
+    }
+    fprintf(f, "#ifdef GEAR_DISCRETE_H\n"
+               "static const gear_discrete_matrices gearc_discrete_mats = {\n"
+               "    .kind = GEAR_DISCRETE_EXACT,\n"
+               "    .h = %.17g,\n",
+            m->h);
+    put_block(f, "Fm", &m->Fm[0][0], GEAR_NX, GEAR_NX, 0);
+    put_block(f, "G0", &m->G0[0][0], GEAR_NX, GEAR_NU, 0);
+    put_block(f, "G1", &m->G1[0][0], GEAR_NX, GEAR_NU, 0);
+    put_block(f, "G2", &m->G2[0][0], GEAR_NX, GEAR_NU, 1);
+    fputs("};\n#endif /* GEAR_DISCRETE_H */\n\n#endif /* GEARC_DISCRETE_TICK_H */\n",
+          f);
+}
+
+int gear_export_discrete(const gear_run *r, long tick_us, const char *path,
+                         char *msg)
+{
+    gear_discrete_matrices m;
+    char tmp[4096];
+    FILE *f = stdout;
+    int err, bad;
+    if (tick_us <= 0 || tick_us > 1000000000L) {
+        snprintf(msg, GEAR_CASE_MSG,
+                 "--tick-us: give the tick as a whole number of microseconds "
+                 "in [1, 1e9] (got %ld)",
+                 tick_us);
+        return 2;
+    }
+    err = gear_discrete_matrices_compute(&m, &r->c->p, 1e-6 * (double)tick_us,
+                                         GEAR_DISCRETE_EXACT);
+    if (err != GEAR_OK) {
+        snprintf(msg, GEAR_CASE_MSG, "--export-discrete: %s", gear_strerror(err));
+        return 2;
+    }
+    if (path != NULL) {
+        int fd;
+        snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", path);
+        fd = mkstemp(tmp);
+        f = fd < 0 ? NULL : fdopen(fd, "w");
+        if (f == NULL) {
+            snprintf(msg, GEAR_CASE_MSG, "%s: cannot create: %s", path,
+                     strerror(errno));
+            return 1;
+        }
+    }
+    write_header(f, r, tick_us, &m);
+    bad = ferror(f) != 0 || fflush(f) != 0;
+    if (path != NULL) {
+        bad |= fclose(f) != 0;
+        if (bad || rename(tmp, path) != 0) {
+            snprintf(msg, GEAR_CASE_MSG, "%s: write failed: %s", path,
+                     strerror(errno));
+            unlink(tmp);
+            return 1;
+        }
+    } else if (bad) {
+        snprintf(msg, GEAR_CASE_MSG, "stdout: write failed: %s", strerror(errno));
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,399 @@
+/*
+ * test_offline.c - the ARKode solvers of src/offline against the exact
+ * solutions and against the core's RK4.
+ *
+ * The model is equations (1)-(4) of the seed paper (gear.h), linear and
+ * time-invariant; tests/data/seed.csv and start_reverse.csv hold its exact
+ * solution (matrix exponential, tests/data/REFERENCE.md). Error measure
+ * (REFERENCE.md): per state column theta1..4, omega1..4,
+ * max |x - ref| / max |ref| over the rows, the largest of the eight.
+ *
+ *   arkode (ERK, Verner 6(5)) at rtol 1e-10       <= 1e-8 of the exact solution
+ *   arkode-implicit (DIRK 5(4)) at rtol 1e-8      <= 1e-6
+ *   arkode-rk4 (classic RK4 table, fixed h)       <= 1e-12 of the core's rk4
+ *                                                  (the same method: round-off)
+ * plus corners off the step grid (a ramp and a torque step), a stiff
+ * overdamped mesh (where the implicit solver must be cheap), and gearc end
+ * to end: --summary counters, and an ARKode failure (exit 1, the flag name
+ * and the time in the message, no output file left).
+ *
+ * The build without SUNDIALS (exit 2 naming libsundials-dev) is checked by
+ * check_no_sundials.cmake (CMakeLists.txt here).
+ */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "gear_arkode.h"
+#include "gear_case.h"
+#include "gear_run.h"
+#include "test_util.h"
+
+/* ------------------------------------------------------------ helpers */
+
+static int collect(void *ctx, const gear_row *row)
+{
+    ref_table *t = (ref_table *)ctx;
+    int j;
+    if (t->n >= REF_MAX_ROWS) {
+        return -1;
+    }
+    t->t[t->n] = row->t;
+    for (j = 0; j < 4; ++j) {
+        t->x[t->n][j] = row->theta[j];
+        t->x[t->n][4 + j] = row->omega[j];
+    }
+    ++t->n;
+    return 0;
+}
+
+/* Run `solver` on tests/data/<name>.params with overrides; 0 on success
+ * (msg holds the failure otherwise). */
+static int run(const char *name, gear_solver_fn solver, const char *const *set,
+               size_t n_set, ref_table *out, gear_stats *st, char *msg)
+{
+    char path[512];
+    gear_case c;
+    gear_run r;
+    int rc;
+    snprintf(path, sizeof path, "%s/%s.params", GEAR_TEST_DATA, name);
+    memset(st, 0, sizeof *st);
+    out->n = 0;
+    msg[0] = '\0';
+    rc = gear_case_load(&c, path, set, n_set, msg);
+    if (rc == 0) {
+        rc = gear_run_prepare(&r, &c, msg);
+    }
+    if (rc == 0) {
+        rc = solver(&r, collect, out, st, msg);
+    }
+    gear_case_free(&c);
+    return rc;
+}
+
+/* The normalised error of the reference README; +inf if the grids differ. */
+static double nerr(const ref_table *x, const ref_table *ref)
+{
+    double err[8] = {0}, mag[8] = {0}, worst = 0.0;
+    size_t k;
+    int j;
+    if (x->n != ref->n || ref->n == 0) {
+        return INFINITY;
+    }
+    for (k = 0; k < ref->n; ++k) {
+        if (fabs(x->t[k] - ref->t[k]) > 1e-12) {
+            return INFINITY;
+        }
+        for (j = 0; j < 8; ++j) {
+            err[j] = fmax(err[j], fabs(x->x[k][j] - ref->x[k][j]));
+            mag[j] = fmax(mag[j], fabs(ref->x[k][j]));
+        }
+    }
+    for (j = 0; j < 8; ++j) {
+        worst = fmax(worst, mag[j] > 0.0 ? err[j] / mag[j] : err[j]);
+    }
+    return worst;
+}
+
+static ref_table ref, got, other; /* large: static */
+
+static const char *const cases[] = {"seed", "start_reverse"};
+
+static void load_ref(const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.csv", GEAR_TEST_DATA, name);
+    ck_assert_int_eq(ref_load(&ref, path), 0);
+}
+
+/* ------------------------------------------------ against the exact answer */
+
+START_TEST(arkode_rtol_1e10_within_1e8_of_exact)
+{
+    static const char *const set[] = {"rtol=1e-10"};
+    char msg[GEAR_CASE_MSG];
+    gear_stats st;
+    double e;
+    load_ref(cases[_i]);
+    ck_assert_msg(run(cases[_i], gear_solve_arkode, set, 1, &got, &st, msg) == 0,
+                  "%s", msg);
+    e = nerr(&got, &ref);
+    printf("arkode rtol 1e-10 %s: normalised error %.3e (%ld steps, %ld RHS)\n",
+           cases[_i], e, st.steps, st.rhs_evals);
+    ck_assert_msg(e <= 1e-8, "%s: %.3e", cases[_i], e);
+    ck_assert(st.steps > 0 && st.rhs_evals > st.steps);
+    ck_assert_ptr_nonnull(strstr(st.desc, "VERNER_8_5_6"));
+}
+END_TEST
+
+START_TEST(arkode_default_tolerances)
+{
+    char msg[GEAR_CASE_MSG];
+    gear_stats st;
+    double e;
+    load_ref(cases[_i]);
+    ck_assert_msg(run(cases[_i], gear_solve_arkode, NULL, 0, &got, &st, msg) == 0,
+                  "%s", msg);
+    e = nerr(&got, &ref);
+    printf("arkode defaults %s: normalised error %.3e\n", cases[_i], e);
+    ck_assert_msg(e <= 1e-7, "%s: %.3e", cases[_i], e);
+    ck_assert_ptr_nonnull(strstr(st.desc, "rtol 1e-08, atol 1e-12"));
+}
+END_TEST
+
+START_TEST(arkode_implicit_rtol_1e8_within_1e6_of_exact)
+{
+    static const char *const set[] = {"rtol=1e-8"};
+    char msg[GEAR_CASE_MSG];
+    gear_stats st;
+    double e;
+    load_ref(cases[_i]);
+    ck_assert_msg(run(cases[_i], gear_solve_arkode_implicit, set, 1, &got, &st,
+                      msg) == 0,
+                  "%s", msg);
+    e = nerr(&got, &ref);
+    printf("arkode-implicit rtol 1e-8 %s: normalised error %.3e (%ld steps, "
+           "%ld Newton iterations)\n",
+           cases[_i], e, st.steps, st.newton_iters);
+    ck_assert_msg(e <= 1e-6, "%s: %.3e", cases[_i], e);
+    ck_assert(st.steps > 0 && st.newton_iters > 0 && st.lin_solves > 0);
+}
+END_TEST
+
+/* ------------------------------------------------ against the core's RK4 */
+
+/* Same case, core rk4 and arkode-rk4 at the core's step: round-off only. */
+static void rk4_pair(const char *name, const char *const *set, size_t n_set)
+{
+    char msg[GEAR_CASE_MSG];
+    gear_stats st_core, st_ark;
+    double e;
+    ck_assert_msg(run(name, gear_solve_rk4, set, n_set, &other, &st_core, msg) == 0,
+                  "%s", msg);
+    ck_assert_msg(run(name, gear_solve_arkode_rk4, set, n_set, &got, &st_ark, msg) == 0,
+                  "%s", msg);
+    e = nerr(&got, &other);
+    printf("arkode-rk4 vs rk4 %s%s%s: normalised difference %.3e (%ld steps)\n",
+           name, n_set ? " " : "", n_set ? set[0] : "", e, st_ark.steps);
+    ck_assert_msg(e <= 1e-12, "%s: %.3e", name, e);
+    ck_assert_int_ge(st_ark.steps, st_core.steps);
+}
+
+START_TEST(arkode_rk4_matches_core_rk4)
+{
+    rk4_pair(cases[_i], NULL, 0);
+}
+END_TEST
+
+START_TEST(arkode_rk4_matches_core_rk4_long_fast)
+{
+    /* 3000 rpm for 0.3 s, with the reversal: theta1 reaches ~100 rad. */
+    static const char *const set[] = {"omega0=314.159", "t_end=0.3",
+                                      "output_dt=0.0002", "start=steady"};
+    rk4_pair("start_reverse", set, 4);
+}
+END_TEST
+
+/* Corners off the step grid: a ramp end, a torque step (repeated time) and a
+ * load ramp, none at a multiple of the step. */
+static const char *const off_grid[] = {
+    "Tin_profile=pwl 0 10 0.00123457 35 0.004321 35 0.004321 -20 0.0066 -20",
+    "Tout_profile=pwl 0 0 0.0029 0 0.0051 8",
+    "t_end=0.01"};
+
+START_TEST(corners_off_grid)
+{
+    static const char *const fine[] = {off_grid[0], off_grid[1], off_grid[2],
+                                       "dt=1e-7"};
+    static const char *const tight[] = {off_grid[0], off_grid[1], off_grid[2],
+                                        "rtol=1e-10"};
+    char msg[GEAR_CASE_MSG];
+    gear_stats st;
+    double e;
+    rk4_pair("seed", off_grid, 3);
+    /* rk4 at dt = 1e-7 (error ~1e-15) stands in for the exact solution */
+    ck_assert_msg(run("seed", gear_solve_rk4, fine, 4, &ref, &st, msg) == 0, "%s", msg);
+    ck_assert_msg(run("seed", gear_solve_arkode, tight, 4, &got, &st, msg) == 0,
+                  "%s", msg);
+    e = nerr(&got, &ref);
+    printf("arkode rtol 1e-10, corners off grid: %.3e against rk4 dt 1e-7\n", e);
+    ck_assert_msg(e <= 1e-8, "%.3e", e);
+    ck_assert_msg(run("seed", gear_solve_arkode_implicit, off_grid, 3, &got, &st,
+                      msg) == 0,
+                  "%s", msg);
+    e = nerr(&got, &ref);
+    printf("arkode-implicit rtol 1e-8, corners off grid: %.3e\n", e);
+    ck_assert_msg(e <= 1e-6, "%.3e", e);
+}
+END_TEST
+
+/* A stiff, overdamped mesh (kmb 1e12 N/m, qmb 1e8 N s/m: a decay rate of
+ * ~6e7 1/s beside the 1e4 1/s of the rest): the implicit solver agrees with
+ * the explicit one and needs a small fraction of its steps. */
+START_TEST(stiff_mesh_implicit_is_cheap)
+{
+    static const char *const set[] = {"kmb=1e12", "qmb=1e8", "t_end=0.003",
+                                      "rtol=1e-9"};
+    char msg[GEAR_CASE_MSG];
+    gear_stats st_erk, st_dirk;
+    double e;
+    ck_assert_msg(run("seed", gear_solve_arkode, set, 4, &other, &st_erk, msg) == 0,
+                  "%s", msg);
+    ck_assert_msg(run("seed", gear_solve_arkode_implicit, set, 4, &got, &st_dirk,
+                      msg) == 0,
+                  "%s", msg);
+    e = nerr(&got, &other);
+    printf("stiff mesh: implicit vs explicit %.3e; steps %ld vs %ld\n", e,
+           st_dirk.steps, st_erk.steps);
+    ck_assert_msg(e <= 1e-6, "%.3e", e);
+    ck_assert_msg(st_dirk.steps * 20 < st_erk.steps, "%ld vs %ld", st_dirk.steps,
+                  st_erk.steps);
+}
+END_TEST
+
+/* ------------------------------------------------------- gearc end to end */
+
+static char dir[256];
+
+static void setup(void)
+{
+    snprintf(dir, sizeof dir, "/tmp/gearc_offline_XXXXXX");
+    ck_assert_ptr_nonnull(mkdtemp(dir));
+}
+
+static void teardown(void)
+{
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    ck_assert_int_eq(system(cmd), 0);
+}
+
+/* gearc ARGS in dir; stdout and stderr captured; the exit status. */
+static int gearc(const char *args, char *out, size_t out_len, char *err,
+                 size_t err_len)
+{
+    char cmd[4096], path[300];
+    FILE *f;
+    size_t n;
+    int status;
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s >out.txt 2>err.txt", dir,
+             GEARC_EXE, args);
+    status = system(cmd);
+    snprintf(path, sizeof path, "%s/out.txt", dir);
+    f = fopen(path, "r");
+    n = f ? fread(out, 1, out_len - 1, f) : 0;
+    out[n] = '\0';
+    if (f) fclose(f);
+    snprintf(path, sizeof path, "%s/err.txt", dir);
+    f = fopen(path, "r");
+    n = f ? fread(err, 1, err_len - 1, f) : 0;
+    err[n] = '\0';
+    if (f) fclose(f);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static int count_lines(const char *s)
+{
+    int n = 0;
+    for (; *s; ++s) {
+        n += *s == '\n';
+    }
+    return n;
+}
+
+START_TEST(cli_solvers_and_summary)
+{
+    static char out[1 << 20];
+    char err[8192], args[1024];
+    /* arkode: same grid and columns as rk4, ARKode counters in --summary */
+    snprintf(args, sizeof args, "--batch %s/seed.params --solver arkode --rtol 1e-10 "
+             "--summary", GEAR_TEST_DATA);
+    ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
+    ck_assert(strncmp(out, "t,theta1,theta2,theta3,theta4,omega1,omega2,omega3,"
+                           "omega4,mesh_deflection,mesh_force\n", 85) == 0);
+    ck_assert_int_eq(count_lines(out), 502);
+    ck_assert_ptr_nonnull(strstr(out, "\n0.0003,"));
+    ck_assert_ptr_nonnull(strstr(out, "\n0.05,"));
+    ck_assert_msg(strstr(err, "solver: arkode: ERKStep VERNER_8_5_6, rtol 1e-10") != NULL,
+                  "%s", err);
+    ck_assert_msg(strstr(err, "rhs evaluations: ") != NULL, "%s", err);
+    ck_assert_msg(strstr(err, "error-test failures: ") != NULL, "%s", err);
+    /* arkode-implicit: Newton iterations and linear solves */
+    snprintf(args, sizeof args, "--batch %s/start_reverse.params --solver "
+             "arkode-implicit --summary", GEAR_TEST_DATA);
+    ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
+    ck_assert_int_eq(count_lines(out), 302);
+    ck_assert_msg(strstr(err, "newton iterations: ") != NULL &&
+                      strstr(err, "newton iterations: 0 ") == NULL,
+                  "%s", err);
+    /* solver = NAME in the file (here through --set) */
+    snprintf(args, sizeof args, "--batch %s/seed.params --set solver=arkode-rk4 "
+             "--t-end 0.001 --summary", GEAR_TEST_DATA);
+    ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
+    ck_assert_int_eq(count_lines(out), 12);
+    ck_assert_msg(strstr(err, "arkode-rk4: ERKStep, classic RK4") != NULL, "%s", err);
+    ck_assert_msg(strstr(err, "steps: 590 ") != NULL, "%s", err);
+    /* --help says how atol is scaled */
+    ck_assert_int_eq(gearc("--help", out, sizeof out, err, sizeof err), 0);
+    ck_assert_ptr_nonnull(strstr(out, "x1e-6 for the mesh deflection (m)"));
+}
+END_TEST
+
+START_TEST(cli_arkode_failure_exit_1_no_file)
+{
+    static char out[1 << 16];
+    char err[8192], args[1024];
+    /* kmb = 1e24 N/m: an explicit method needs ~1e7 steps per output row */
+    snprintf(args, sizeof args, "--batch %s/seed.params --solver arkode "
+             "--set kmb=1e24 -o result.csv", GEAR_TEST_DATA);
+    ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 1);
+    ck_assert_msg(strstr(err, "gearc: arkode: ARKode Evolve failed with "
+                              "ARK_TOO_MUCH_WORK (flag -1) at t = ") != NULL,
+                  "%s", err);
+    ck_assert_msg(strstr(err, "try --solver arkode-implicit") != NULL, "%s", err);
+    ck_assert_str_eq(out, "");
+    /* no output file, no temporary left beside it */
+    {
+        char cmd[600];
+        snprintf(cmd, sizeof cmd, "test -z \"$(ls '%s' | grep -v -e '^out.txt$' "
+                 "-e '^err.txt$')\"", dir);
+        ck_assert_int_eq(system(cmd), 0);
+    }
+}
+END_TEST
+
+static Suite *offline_suite(void)
+{
+    Suite *s = suite_create("offline");
+    TCase *tc = tcase_create("arkode");
+    TCase *cli = tcase_create("cli");
+    tcase_set_timeout(tc, 300);
+    tcase_add_loop_test(tc, arkode_rtol_1e10_within_1e8_of_exact, 0, 2);
+    tcase_add_loop_test(tc, arkode_default_tolerances, 0, 2);
+    tcase_add_loop_test(tc, arkode_implicit_rtol_1e8_within_1e6_of_exact, 0, 2);
+    tcase_add_loop_test(tc, arkode_rk4_matches_core_rk4, 0, 2);
+    tcase_add_test(tc, arkode_rk4_matches_core_rk4_long_fast);
+    tcase_add_test(tc, corners_off_grid);
+    tcase_add_test(tc, stiff_mesh_implicit_is_cheap);
+    suite_add_tcase(s, tc);
+    tcase_add_checked_fixture(cli, setup, teardown);
+    tcase_set_timeout(cli, 300);
+    tcase_add_test(cli, cli_solvers_and_summary);
+    tcase_add_test(cli, cli_arkode_failure_exit_1_no_file);
+    suite_add_tcase(s, cli);
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(offline_suite());
+    int failed;
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

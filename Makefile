@@ -5,7 +5,7 @@ JOBS       ?= 2
 CMAKE_ARGS ?=
 PARAMS     ?= examples/table1.params
 
-.PHONY: all build run test test-asan deps bench bench-hil clean help fuzz fuzz-build lint
+.PHONY: all build run test test-asan deps bench bench-hil plots clean help fuzz fuzz-build lint
 
 ## make lint: cppcheck and clang-tidy over src/ and include/, warnings as errors
 LINT_SOURCES = $(wildcard src/core/*.c src/host/*.c src/cli/*.c src/hil/*.c src/offline/*.c src/analysis/*.c)
@@ -53,6 +53,10 @@ bench: build
 ## make bench-hil: free-running HIL over socketcand at 1 kHz and 10 kHz, 30 s each
 bench-hil: build
 	.venv/bin/python tools/bench_hil.py --gearc ./$(BUILD)/gearc --rt --spin-us 70
+
+## make plots: the paper's Figures 2 and 3 and the mesh-force spectrum of $(PARAMS) in plots/
+plots: build
+	GEARC_EXE=./$(BUILD)/gearc ./.venv/bin/python tools/plot.py $(PARAMS) --out plots
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN)

@@ -48,8 +48,8 @@ static gear_params P, P2;
 static gear_model M, M2;
 static gear_state S0, S2;
 
-/* Median ns per step; the final state in *out. */
-static double time_steps(which w, double h, gear_state *out)
+/* Median ns per step (*min_ns: the fastest run); the final state in *out. */
+static double time_steps(which w, double h, gear_state *out, double *min_ns)
 {
     static gear_rk4 rk;
     static gear_discrete ds;
@@ -87,11 +87,13 @@ static double time_steps(which w, double h, gear_state *out)
     }
     *out = w == STAGEWISE ? rk.s : ds.s;
     qsort(ns, RUNS, sizeof ns[0], cmp);
+    *min_ns = ns[0];
     return ns[RUNS / 2];
 }
 
-/* Median wall time (ms) of a whole process, stdout to /dev/null. */
-static double time_process(char *const argv[])
+/* Median wall time (ms) of a whole process, stdout to /dev/null; the
+ * fastest in *min_ms. */
+static double time_process(char *const argv[], double *min_ms)
 {
     posix_spawn_file_actions_t fa;
     double ms[SPAWNS];
@@ -110,6 +112,7 @@ static double time_process(char *const argv[])
     }
     posix_spawn_file_actions_destroy(&fa);
     qsort(ms, SPAWNS, sizeof ms[0], cmp);
+    *min_ms = ms[0];
     return ms[SPAWNS / 2];
 }
 
@@ -118,7 +121,7 @@ int main(int argc, char **argv)
     const char *type = sizeof(gear_real) == 4 ? "float" : "double";
     gear_state a, b;
     double h, th_a[4], th_b[4], om_a[4], om_b[4], worst = 0.0;
-    double ns_sw, ns_pr, ns_ex, ns_tick;
+    double ns_sw, ns_pr, ns_ex, ns_tick, m_sw, m_pr, m_ex, m_tick, mn;
     int j;
     gear_params_table1(&P);
     gear_model_init(&M, &P);
@@ -131,34 +134,37 @@ int main(int argc, char **argv)
     gear_model_set_torques(&M2, GEAR_R(35.0), GEAR_R(70.0));
     gear_state_init(&S2, &M2, GEAR_START_STEADY, 100.0 * 3.14159265358979323846,
                     0.0, 0.0);
-    ns_sw = time_steps(STAGEWISE, h, &a);
-    ns_pr = time_steps(PROPAGATOR, h, &b);
-    ns_ex = time_steps(EXACT, 1e-4, &b);
-    ns_tick = time_steps(TICK, 1e-4, &b);
-    (void)time_steps(PROPAGATOR, h, &b);
+    ns_sw = time_steps(STAGEWISE, h, &a, &m_sw);
+    ns_pr = time_steps(PROPAGATOR, h, &b, &m_pr);
+    ns_ex = time_steps(EXACT, 1e-4, &b, &m_ex);
+    ns_tick = time_steps(TICK, 1e-4, &b, &m_tick);
+    (void)time_steps(PROPAGATOR, h, &b, &mn);
     gear_state_absolute(&a, &M, th_a, om_a);
     gear_state_absolute(&b, &M, th_b, om_b);
     for (j = 0; j < 4; ++j) {
         worst = fmax(worst, fabs(th_a[j] - th_b[j]) / fabs(th_a[j]));
         worst = fmax(worst, fabs(om_a[j] - om_b[j]) / fabs(om_a[j]));
     }
-    printf("rk4 (%s) h = %.4g s: stage-wise %.1f ns/step, propagator %.1f "
-           "ns/step (x%.1f); after %ld steps they differ by %.2g relative\n",
-           type, h, ns_sw, ns_pr, ns_sw / ns_pr, STEPS, worst);
-    printf("exact (%s) h = 1e-4 s, 3000 rpm: %.1f ns/step with profiles, %.1f "
-           "ns/tick with held torques\n",
-           type, ns_ex, ns_tick);
+    printf("rk4 (%s) h = %.4g s, ns/step median (min) of %d runs: stage-wise "
+           "%.1f (%.1f), propagator %.1f (%.1f): x%.1f; after %ld steps they "
+           "differ by %.2g relative\n",
+           type, h, RUNS, ns_sw, m_sw, ns_pr, m_pr, ns_sw / ns_pr, STEPS, worst);
+    printf("exact (%s) h = 1e-4 s, 3000 rpm: %.1f (%.1f) ns/step with profiles, "
+           "%.1f (%.1f) ns/tick with held torques\n",
+           type, ns_ex, m_ex, ns_tick, m_tick);
     if (argc >= 3) {
         static const char *const solvers[] = {"exact", "rk4", "rk4-stagewise"};
         char *version[] = {argv[1], (char *)"--version", NULL};
         size_t k;
-        printf("whole process (median of %d): gearc --version %.2f ms\n", SPAWNS,
-               time_process(version));
+        const double v = time_process(version, &mn);
+        printf("whole process, median (min) of %d: gearc --version %.2f (%.2f) ms\n",
+               SPAWNS, v, mn);
         for (k = 0; k < sizeof solvers / sizeof solvers[0]; ++k) {
             char *cmd[] = {argv[1], (char *)"--batch", argv[2], (char *)"--solver",
                            (char *)solvers[k], NULL};
-            printf("  gearc --batch %s --solver %s: %.2f ms\n", argv[2],
-                   solvers[k], time_process(cmd));
+            const double t = time_process(cmd, &mn);
+            printf("  gearc --batch %s --solver %s: %.2f (%.2f) ms\n", argv[2],
+                   solvers[k], t, mn);
         }
     }
     return 0;

@@ -19,8 +19,8 @@
 #   - fault handler: an undefined instruction reports "FAULT: UsageFault"
 #     and exits 3
 # Environment: GEAR_FW_BUILD (build dir, default firmware_port/build),
-# GEAR_QEMU_TIMEOUT (s per run, default 300), GEAR_FW_INSTALL=1 to apt-get
-# missing tools (gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm).
+# GEAR_QEMU_TIMEOUT (s per run, default 300), HOST_CC (default gcc).
+# Missing tools: `make deps` (tools/install_deps.sh) installs them.
 set -u
 FW="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "$FW/.." && pwd)"
@@ -29,6 +29,7 @@ OUT="$B/out"
 HOST="$B/host"
 FLOAT_TOL=5e-6   # measured 5.5e-7 (omega4) against seed.csv and double
 DOUBLE_TOL=1e-9  # measured 1.0e-10 (omega3): RK4 at h |lambda_max| = 0.03
+HOST_CC="${HOST_CC:-gcc}"
 HOST_CFLAGS="-std=c99 -ffp-contract=off -O2 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Werror"
 VARIANTS="m4f_float m4f_double m3_double m3_float"
 pass=0
@@ -54,13 +55,9 @@ need_tools() {
         command -v "$t" >/dev/null 2>&1 || missing="$missing $t"
     done
     [ -f /usr/lib/arm-none-eabi/lib/libc.a ] || missing="$missing newlib"
-    if [ -n "$missing" ] && [ "${GEAR_FW_INSTALL:-0}" = 1 ]; then
-        apt-get install -y gcc-arm-none-eabi libnewlib-arm-none-eabi \
-            qemu-system-arm >/dev/null && missing=""
-    fi
     if [ -n "$missing" ]; then
-        echo "test_firmware.sh: missing:$missing (apt-get install gcc-arm-none-eabi" \
-             "libnewlib-arm-none-eabi qemu-system-arm, or GEAR_FW_INSTALL=1)"
+        echo "test_firmware.sh: missing:$missing (make deps, or apt-get install" \
+             "gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)"
         return 1
     fi
 }
@@ -81,16 +78,16 @@ build_host() {
     for real in double float; do
         def=""; [ "$real" = float ] && def="-DGEAR_USE_FLOAT"
         # shellcheck disable=SC2086
-        gcc $HOST_CFLAGS $def -I"$ROOT/include" -I"$FW/include" -I"$FW/app" \
+        $HOST_CC $HOST_CFLAGS $def -I"$ROOT/include" -I"$FW/include" -I"$FW/app" \
             "$ROOT"/src/core/*.c "$FW"/app/*.c "$FW/host_selftest.c" -lm \
             -o "$HOST/host_selftest_$real" || return 1
         for src in "$ROOT"/src/core/*.c; do
             # shellcheck disable=SC2086
-            gcc $HOST_CFLAGS $def -ffreestanding -I"$ROOT/include" -c "$src" \
+            $HOST_CC $HOST_CFLAGS $def -ffreestanding -I"$ROOT/include" -c "$src" \
                 -o "$HOST/obj_$real/$(basename "$src" .c).o" || return 1
         done
     done &&
-    gcc -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror "$FW/host/fw_compare.c" -lm \
+    $HOST_CC -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror "$FW/host/fw_compare.c" -lm \
         -o "$HOST/fw_compare"
 }
 
@@ -159,11 +156,10 @@ real_of() { case "$1" in *float) echo float ;; *) echo double ;; esac; }
 main() {
     mkdir -p "$OUT" || exit 1
     need_tools || { ko "tools"; summary; }
-    check "build images (cmake, toolchain file, -Werror)" build_images ||
-        true
-    [ -f "$B/gear_fw_m4f_float.elf" ] || summary
-    check "host build (gcc $HOST_CFLAGS) and -ffreestanding core" build_host
-    [ -x "$HOST/fw_compare" ] || summary
+    if build_images >"$OUT/build.log" 2>&1; then ok "build images (cmake, toolchain file, -Werror)"
+    else ko "build images"; sed 's/^/    /' "$OUT/build.log"; summary; fi
+    if build_host >"$OUT/host.log" 2>&1; then ok "host build ($HOST_CC $HOST_CFLAGS) and -ffreestanding core"
+    else ko "host build"; sed 's/^/    /' "$OUT/host.log"; summary; fi
     CMP="$HOST/fw_compare"
 
     check "core headers are freestanding + <math.h>" include_check

@@ -209,18 +209,24 @@ def main(argv=None):
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--t-split", type=float, default=0.005,
                     help="transient/steady split, s (the paper's 0.005)")
+    ap.add_argument("--fine-dt", type=float, default=2e-6,
+                    help="output interval of the transient figure, s (default 2e-6)")
     ap.add_argument("--fmax", type=float, help="spectrum up to this frequency, Hz")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     info = case_info(a.gearc, a.params, a.set)
     if a.csv:
-        data = load_csv(a.csv)
+        data = fine = load_csv(a.csv)
     else:
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "run.csv")
             extra = sum((["--set", s] for s in a.set), [])
             run_gearc(a.gearc, ["--batch", a.params, "-o", out] + extra)
             data = load_csv(out)
+            # The transient on a grid that resolves the mesh mode (~2.8 kHz).
+            run_gearc(a.gearc, ["--batch", a.params, "-o", out, "--t-end", repr(a.t_split),
+                                "--output-dt", repr(a.fine_dt)] + extra)
+            fine = load_csv(out)
     name = os.path.basename(a.params)
     steady = data[:, 0] >= a.t_split
     paths = []
@@ -229,7 +235,8 @@ def main(argv=None):
                 p, info["ratio"])
     paths.append(p)
     p = os.path.join(a.out, "fig3_transient.png")
-    body_panels(data, ~steady, f"{name}: transient, t < {a.t_split:g} s (the paper's Figure 3)",
+    body_panels(fine, fine[:, 0] < a.t_split,
+                f"{name}: transient, t < {a.t_split:g} s (the paper's Figure 3)",
                 p, info["ratio"])
     paths.append(p)
     p = os.path.join(a.out, "mesh_spectrum.png")

@@ -18,6 +18,15 @@
 static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
                                 GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
 
+/* Rows of the step's vector product: in float all 8 (two 4-wide vectors
+ * with SSE/NEON), in double the 6 of z (three 2-wide), the rigid-body rows
+ * written out. Either way the same sums. */
+#if GEAR_REAL_IS_FLOAT
+#define PRODUCT_ROWS GEAR_NX
+#else
+#define PRODUCT_ROWS GEAR_NZ
+#endif
+
 /* Row order of the step coefficients (gear_discrete_coef): pairs that sit
  * side by side in the state, then the two rigid-body rows. */
 enum {
@@ -113,6 +122,8 @@ static void expm_minus_identity(double *M, int n)
     double d[NA], T[NA * NA], U[NA * NA];
     double nrm;
     int i, j, k, s = 0;
+    memset(T, 0, sizeof T);
+    memset(U, 0, sizeof U);
     balance(M, d, n);
     nrm = norm1(M, n);
     while (nrm > 1.0 && s < 1000) {
@@ -366,9 +377,15 @@ static inline void advance(gear_state *s, const gear_discrete_coef *c,
     const gear_real z3 = x[GEAR_X_V1], z4 = x[GEAR_X_VD], z5 = x[GEAR_X_V2];
     gear_real dx[GEAR_NX], p, e, inc_th, inc_w;
     int r;
-    for (r = 0; r < GEAR_NX; ++r) {
+    for (r = 0; r < PRODUCT_ROWS; ++r) {
         dx[r] = ((u[r] + c->C[0][r] * z0) + (c->C[1][r] * z1 + c->C[2][r] * z2)) +
                 ((c->C[3][r] * z3 + c->C[4][r] * z4) + c->C[5][r] * z5);
+    }
+    if (PRODUCT_ROWS < GEAR_NX) {
+        /* the two rigid-body rows, with their zeros left out */
+        dx[Q_TH1] = u[Q_TH1] + ((c->C[3][Q_TH1] * z3 + c->C[4][Q_TH1] * z4) +
+                                c->C[5][Q_TH1] * z5);
+        dx[Q_W1] = u[Q_W1];
     }
     {
         const gear_real n0 = z0 + dx[Q_S1], n1 = z1 + dx[Q_D];

@@ -48,7 +48,11 @@ test-asan:
 bench: build
 	./$(BUILD)/bench/gear_bench_double
 	./$(BUILD)/bench/gear_bench_float
+	./$(BUILD)/bench/fast_bench_double ./$(BUILD)/gearc $(PARAMS)
+	./$(BUILD)/bench/fast_bench_float
 	./bench/bench_cli.sh ./$(BUILD)/gearc $(PARAMS)
+	if [ -x .venv/bin/python ]; then .venv/bin/python bench/work_precision.py --gearc ./$(BUILD)/gearc; \
+	else echo "bench: no .venv (make test creates it), skipping work_precision"; fi
 
 ## make bench-hil: free-running HIL over socketcand at 1 kHz and 10 kHz, 30 s each
 bench-hil: build

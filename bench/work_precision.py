@@ -216,16 +216,20 @@ def main():
     marks = {"gearc rk4": "o-", "gearc arkode": "s-", "gearc arkode-implicit": "D-",
              "scipy RK45": "^--", "scipy DOP853": "v--", "scipy LSODA": "x--"}
     for fam in dict.fromkeys(r[0] for r in rows):
-        pts = sorted((r[2], r[4]) for r in rows if r[0] == fam)
-        ax.loglog([1e3 * p[0] for p in pts], [max(p[1], 1e-16) for p in pts],
-                  marks.get(fam, ".-"), label=fam)
+        pts = [r for r in rows if r[0] == fam]  # in sweep order
+        line = ax.loglog([1e3 * r[2] for r in pts], [max(r[4], 1e-16) for r in pts],
+                         marks.get(fam, ".-"), label=fam)[0]
+        if pts[0][3] is not None:  # SciPy: the solve alone, for reference
+            ax.loglog([1e3 * r[3] for r in pts], [max(r[4], 1e-16) for r in pts],
+                      ":", marker=marks.get(fam, ".")[0], mfc="none",
+                      color=line.get_color(), alpha=0.6, label=fam + " (solve only)")
     ax.axhline(1e-9, color="grey", lw=0.6, ls=":")
     ax.axhline(1e-8, color="grey", lw=0.6, ls=":")
     ax.set_xlabel("whole-process wall time, ms")
     ax.set_ylabel("normalised error against the exact solution")
     ax.set_title("Work-precision: Table 1, 35 N m from rest, 0.05 s")
     ax.grid(True, which="both", lw=0.3)
-    ax.legend()
+    ax.legend(fontsize=8, ncol=2)
     fig.tight_layout()
     fig.savefig(a.png, dpi=120)
     print("plot:", os.path.relpath(a.png, ROOT))

@@ -27,7 +27,8 @@ if(NOT GEAR_CORE_SOURCES)
 endif()
 
 set(GEAR_FW_APP_SOURCES
-    app/gear_app.c app/gear_cmd_script.c app/gear_fmt.c app/gear_selftest.c)
+    app/gear_app.c app/gear_app_main.c app/gear_cmd_script.c app/gear_fmt.c
+    app/gear_selftest.c)
 set(GEAR_FW_MPS2_SOURCES
     boards/mps2/startup.c boards/mps2/main.c boards/mps2/semihost.c
     boards/mps2/systick.c boards/mps2/fault.c boards/mps2/bench.c

@@ -1,16 +1,15 @@
 /*
- * host_selftest.c - the firmware example's self-test and periodic task on
- * the host: the same app/ code and core sources, compiled with the host gcc
- * (-std=c99 -ffp-contract=off -O2), behind a host gear_port (stdout, a
- * simulated tick source, the same scripted commands). Its rows must equal
- * the MPS2 images' rows bit for bit (test_firmware.sh compares them).
+ * host_selftest.c - the firmware example's modes on the host: the same
+ * app/ code and core sources, compiled with the host gcc (-std=c99
+ * -ffp-contract=off -O2), behind a host gear_port (stdout, a simulated
+ * tick source, the same scripted commands). Its rows must equal the MPS2
+ * images' rows bit for bit (test_firmware.sh compares them).
  *
- *   host_selftest [selftest | periodic [N]]
+ *   host_selftest [MODE [N]]   MODE as gear_app_main (default selftest)
  * Exit code 0 on success, 1 on failure, 2 on a bad argument.
  */
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "gear_app.h"
 #include "gear_fmt.h"
@@ -18,7 +17,7 @@
 
 /* Host board context: a tick counter advanced by wait(), the script. */
 typedef struct host_ctx {
-    uint32_t now;           /* ticks elapsed (simulated) */
+    uint32_t now;           /* ticks elapsed (simulated: one per wait) */
     gear_cmd_script script;
 } host_ctx;
 
@@ -45,36 +44,19 @@ static void host_publish(void *ctx, const gear_port_sample *s)
     fputs(line, stdout);
 }
 
-static int host_periodic(const gear_port *port, host_ctx *ctx, uint32_t n)
-{
-    static gear_app app;
-    gear_params p;
-    int rc;
-    gear_params_table1(&p);
-    gear_cmd_script_demo(&ctx->script);
-    rc = gear_app_init(&app, &p, 1000u);
-    if (rc == GEAR_OK) {
-        rc = gear_app_run(&app, port, n);
-    }
-    /* Same text as the board; "late" is timing, not a result: left out. */
-    printf("periodic: %s ticks=%u substeps=%u\n", rc == 0 ? "ok" : "FAIL",
-           (unsigned)app.done, (unsigned)app.substeps);
-    return rc == GEAR_OK ? 0 : 1;
-}
-
 int main(int argc, char **argv)
 {
     static host_ctx ctx;
     const gear_port port = {&ctx, host_ticks, host_wait, host_write,
                             host_read, host_publish};
     const char *mode = argc > 1 ? argv[1] : "selftest";
-    if (strcmp(mode, "selftest") == 0) {
-        return gear_app_selftest(&port) == GEAR_OK ? 0 : 1;
+    unsigned long n = argc > 2 ? strtoul(argv[2], NULL, 10) : 0xFFFFFFFFul;
+    int rc;
+    gear_cmd_script_demo(&ctx.script);
+    rc = gear_app_main(&port, mode, (uint32_t)n);
+    if (rc == 2) {
+        fprintf(stderr, "usage: host_selftest [selftest | selftest-exact | "
+                        "periodic | periodic-rk4 | periodic-header [N]]\n");
     }
-    if (strcmp(mode, "periodic") == 0) {
-        unsigned long n = argc > 2 ? strtoul(argv[2], NULL, 10) : 0xFFFFFFFFul;
-        return host_periodic(&port, &ctx, (uint32_t)n);
-    }
-    fprintf(stderr, "usage: host_selftest [selftest | periodic [N]]\n");
-    return 2;
+    return rc;
 }

@@ -2,6 +2,7 @@
 # size_report.sh - build the firmware images (make firmware) and print:
 #   - text/data/bss of the core objects per variant and of each image
 #   - the model's RAM: sizeof(gear_model) + sizeof(gear_rk4), float/double
+#     (and sizeof(gear_discrete), sizeof(gear_app))
 #   - instructions per RK4 step (and per 1 ms tick of the periodic task) on
 #     the emulated CPUs
 # Method for instructions: the image's "bench" mode under QEMU with
@@ -13,6 +14,9 @@
 # (h = 1e-4/59, after 100 warm-up steps). Figures include ~4 instructions of
 # loop/call overhead per step. Benchmarks, not tests: the targets are
 # printed beside the figures and never fail the script.
+# Also per image: one 1 ms tick of the periodic task both ways (587 RK4
+# substeps, or one exact step with the torque held / changed), and the
+# exact stepper's init (the matrix exponential at boot, in double).
 # Environment: GEAR_FW_BUILD (default firmware_port/build), BENCH_STEPS.
 set -u
 FW="$(cd "$(dirname "$0")" && pwd)"
@@ -62,41 +66,50 @@ probe_size() { # REAL SYMBOL: size from nm -S (hex) as decimal
 # sizeof probe: compiled for the target, sizes read back with nm -S.
 probe="$B/sizeof_probe.c"
 cat >"$probe" <<'PROBE'
-#include "gear/gear.h"
+#include "gear_app.h"
 char gear_probe_model[sizeof(gear_model)];
 char gear_probe_rk4[sizeof(gear_rk4)];
 char gear_probe_total[sizeof(gear_model) + sizeof(gear_rk4)];
+char gear_probe_discrete[sizeof(gear_discrete)];
+char gear_probe_app[sizeof(gear_app)];
 PROBE
 echo "== model RAM: sizeof(gear_model) + sizeof(gear_rk4), Cortex-M (target: float <= 256 B)"
 for real in float double; do
     def=""; [ "$real" = float ] && def="-DGEAR_USE_FLOAT"
     # shellcheck disable=SC2086
     arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 \
-        -std=c99 -fno-common $def -I"$ROOT/include" -c "$probe" -o "$B/sizeof_probe_$real.o" || exit 1
+        -std=c99 -fno-common $def -I"$ROOT/include" -I"$FW/include" -I"$FW/app" -c "$probe" -o "$B/sizeof_probe_$real.o" || exit 1
     printf "   %-6s gear_model %4d + gear_rk4 %4d = %4d bytes\n" "$real" \
         "$(probe_size "$real" gear_probe_model)" "$(probe_size "$real" gear_probe_rk4)" \
         "$(probe_size "$real" gear_probe_total)"
+    printf "   %-6s gear_discrete (exact stepper) %4d; gear_app (model + stepper union) %4d bytes\n" \
+        "$real" "$(probe_size "$real" gear_probe_discrete)" "$(probe_size "$real" gear_probe_app)"
 done
 
 echo "== instructions (QEMU -icount shift=0, SysTick-timed, $STEPS steps)"
 for v in m4f_float m4f_double m3_float m3_double; do
     "$FW/run_qemu.sh" --icount "$B/gear_fw_$v.elf" bench "$STEPS" 2>/dev/null >"$B/bench_$v.txt"
     step="$(sed -n 's/^bench: instr_per_rk4_step=//p' "$B/bench_$v.txt")"
-    tick="$(sed -n 's/^bench: instr_per_tick_1ms=//p' "$B/bench_$v.txt")"
-    sub="$(sed -n 's/^bench: substeps_per_tick=//p' "$B/bench_$v.txt")"
+    tick="$(sed -n 's/^bench: instr_per_tick_1ms_rk4=//p' "$B/bench_$v.txt")"
+    sub="$(sed -n 's/^bench: substeps_per_tick_rk4=//p' "$B/bench_$v.txt")"
     cal="$(sed -n 's/^bench: instr_per_systick_count=//p' "$B/bench_$v.txt")"
-    printf "   %-10s %9s instr/RK4 step   %11s instr per 1 ms tick (%s substeps)   [calib %s instr/count]\n" \
-        "$v" "${step:-?}" "${tick:-?}" "${sub:-?}" "${cal:-?}"
+    ex="$(sed -n 's/^bench: instr_per_exact_tick=//p' "$B/bench_$v.txt")"
+    exn="$(sed -n 's/^bench: instr_per_exact_tick_new_torque=//p' "$B/bench_$v.txt")"
+    exi="$(sed -n 's/^bench: instr_exact_init=//p' "$B/bench_$v.txt")"
+    printf "   %-10s RK4 step %9s | 1 ms tick: RK4 %11s (%s substeps), exact %7s (new torque %7s) | exact init %s | calib %s/count\n" \
+        "$v" "${step:-?}" "${tick:-?}" "${sub:-?}" "${ex:-?}" "${exn:-?}" "${exi:-?}" "${cal:-?}"
 done
 
 core_text() { arm-none-eabi-size -t "$B/libgear_core_$1.a" | awk '$NF == "(TOTALS)" {print $1 + $2}'; }
 verdict() { awk -v a="$1" -v b="$2" 'BEGIN {print (a + 0 <= b + 0) ? "ok" : "OVER"}'; }
 ff="$(sed -n 's/^bench: instr_per_rk4_step=//p' "$B/bench_m4f_float.txt")"
 fd="$(sed -n 's/^bench: instr_per_rk4_step=//p' "$B/bench_m4f_double.txt")"
+fx="$(sed -n 's/^bench: instr_per_exact_tick=//p' "$B/bench_m4f_float.txt")"
 ram="$(probe_size float gear_probe_total)"
 fl="$(core_text m4f_float)"
 echo "== targets (benchmarks, not tests)"
 echo "   M4F float  instr/step $ff <= 400:   $(verdict "$ff" 400)"
 echo "   M4F double instr/step $fd <= 8000:  $(verdict "$fd" 8000)"
+echo "   M4F float exact tick $fx <= 250:    $(verdict "$fx" 250)"
 echo "   core flash (m4f_float) $fl B <= 4096: $(verdict "$fl" 4096)"
 echo "   model RAM (float) $ram B <= 256:     $(verdict "$ram" 256)"

@@ -9,13 +9,17 @@
 #     mem{cpy,set,move,cmp} and the compiler's arithmetic helpers; in
 #     particular no malloc/calloc/realloc/free, printf/puts/fopen or other
 #     stdio; the linked images contain no malloc/free/stdio either
-#   - self-test (Table 1, 501 rows): every double image bit-identical to the
-#     host double build (-std=c99 -ffp-contract=off -O2); every float image
-#     bit-identical to the host float build; float within FLOAT_TOL
-#     (normalised) of the double image and of tests/data/seed.csv; double
-#     within DOUBLE_TOL of seed.csv
-#   - periodic task (1 kHz ticks, scripted commands, 24 ticks): images
-#     bit-identical to the host port of the same task
+#   - every mode of every image bit-identical to the host build of the same
+#     app/ + core code (-std=c99 -ffp-contract=off -O2; double images to the
+#     host double build, float images to the host float build): selftest
+#     (Table 1, RK4, 501 rows), selftest-exact (exact stepper, 501 rows),
+#     periodic (1 kHz task, scripted commands, 24 ticks, exact tick),
+#     periodic-rk4 (the same with RK4 substeps), periodic-header (exact tick
+#     from the matrices gearc --export-discrete wrote: must equal periodic)
+#   - accuracy: double RK4 within DOUBLE_TOL and double exact within
+#     EXACT_TOL of tests/data/seed.csv; float within FLOAT_TOL of the double
+#     image and of seed.csv (normalised error, tests/data/REFERENCE.md);
+#     exact ticks vs RK4 substeps within DOUBLE_TOL
 #   - fault handler: an undefined instruction reports "FAULT: UsageFault"
 #     and exits 3
 # Environment: GEAR_FW_BUILD (build dir, default firmware_port/build),
@@ -29,9 +33,11 @@ OUT="$B/out"
 HOST="$B/host"
 FLOAT_TOL=5e-6   # measured 5.5e-7 (omega4) against seed.csv and double
 DOUBLE_TOL=1e-9  # measured 1.0e-10 (omega3): RK4 at h |lambda_max| = 0.03
+EXACT_TOL=1e-11  # issue 8's bound for the exact stepper at 1e-4 s
 HOST_CC="${HOST_CC:-gcc}"
 HOST_CFLAGS="-std=c99 -ffp-contract=off -O2 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Werror"
 VARIANTS="m4f_float m4f_double m3_double m3_float"
+MODES="selftest selftest-exact periodic periodic-rk4 periodic-header"
 pass=0
 fail=0
 
@@ -177,24 +183,35 @@ main() {
     done
 
     for r in double float; do
-        "$HOST/host_selftest_$r" selftest >"$OUT/host_selftest_$r.txt"
-        "$HOST/host_selftest_$r" periodic >"$OUT/host_periodic_$r.txt"
+        for m in $MODES; do
+            "$HOST/host_selftest_$r" "$m" >"$OUT/host_${m}_$r.txt"
+        done
     done
     for v in $VARIANTS; do
         r="$(real_of "$v")"
-        check "selftest $v runs under QEMU" run_image "$v" selftest "$OUT/selftest_$v.txt" 0
-        check "selftest $v bit-identical to host $r" \
-            "$CMP" bits "$OUT/selftest_$v.txt" "$OUT/host_selftest_$r.txt"
-        check "periodic $v runs under QEMU" run_image "$v" periodic "$OUT/periodic_$v.txt" 0
-        check "periodic $v bit-identical to host $r" \
-            "$CMP" bits "$OUT/periodic_$v.txt" "$OUT/host_periodic_$r.txt"
+        for m in $MODES; do
+            check "$m $v runs under QEMU" run_image "$v" "$m" "$OUT/${m}_$v.txt" 0
+            check "$m $v bit-identical to host $r" \
+                "$CMP" bits "$OUT/${m}_$v.txt" "$OUT/host_${m}_$r.txt"
+        done
+        check "periodic-header $v (gearc --export-discrete matrices) = periodic (matrices at boot)" \
+            "$CMP" bits "$OUT/periodic-header_$v.txt" "$OUT/periodic_$v.txt"
     done
-    check "m4f_double vs seed.csv (<= $DOUBLE_TOL)" \
-        "$CMP" norm "$OUT/selftest_m4f_double.txt" "$ROOT/tests/data/seed.csv" "$DOUBLE_TOL"
-    check "m4f_float vs m4f_double (<= $FLOAT_TOL)" \
+    seed="$ROOT/tests/data/seed.csv"
+    check "selftest m4f_double vs seed.csv (<= $DOUBLE_TOL)" \
+        "$CMP" norm "$OUT/selftest_m4f_double.txt" "$seed" "$DOUBLE_TOL"
+    check "selftest-exact m4f_double vs seed.csv (<= $EXACT_TOL)" \
+        "$CMP" norm "$OUT/selftest-exact_m4f_double.txt" "$seed" "$EXACT_TOL"
+    check "selftest m4f_float vs m4f_double (<= $FLOAT_TOL)" \
         "$CMP" norm "$OUT/selftest_m4f_float.txt" "$OUT/selftest_m4f_double.txt" "$FLOAT_TOL"
-    check "m4f_float vs seed.csv (<= $FLOAT_TOL)" \
-        "$CMP" norm "$OUT/selftest_m4f_float.txt" "$ROOT/tests/data/seed.csv" "$FLOAT_TOL"
+    check "selftest m4f_float vs seed.csv (<= $FLOAT_TOL)" \
+        "$CMP" norm "$OUT/selftest_m4f_float.txt" "$seed" "$FLOAT_TOL"
+    check "selftest-exact m4f_float vs seed.csv (<= $FLOAT_TOL)" \
+        "$CMP" norm "$OUT/selftest-exact_m4f_float.txt" "$seed" "$FLOAT_TOL"
+    check "periodic exact vs periodic-rk4, m4f_double (<= $DOUBLE_TOL)" \
+        "$CMP" norm "$OUT/periodic_m4f_double.txt" "$OUT/periodic-rk4_m4f_double.txt" "$DOUBLE_TOL"
+    check "periodic m4f_float vs m4f_double, exact ticks (<= $FLOAT_TOL)" \
+        "$CMP" norm "$OUT/periodic_m4f_float.txt" "$OUT/periodic_m4f_double.txt" "$FLOAT_TOL"
     for v in m4f_float m3_double; do
         check "fault handler $v" sh -c "\"$FW/run_qemu.sh\" \"$B/gear_fw_$v.elf\" fault 2>&1 | tee /dev/stderr | grep -q 'FAULT: UsageFault'; [ \$? -eq 0 ] && \"$FW/run_qemu.sh\" \"$B/gear_fw_$v.elf\" fault >/dev/null 2>&1; [ \$? -eq 3 ]"
     done

@@ -12,36 +12,64 @@
 #include <stdint.h>
 
 #include "gear/gear.h"
+#include "gear/gear_discrete.h"
 #include "gear_port.h"
 
 /* ------------------------------------------------------ periodic task */
 
-/* The task's state, caller-owned (static on the firmware: ~0.5 KiB in
- * double). The model keeps a pointer to params and the stepper to model:
- * do not copy the struct after gear_app_init. Fields (ro) for the caller. */
+/* How a tick advances the model. */
+typedef enum gear_app_stepper {
+    GEAR_APP_AUTO = 0,  /* EXACT for a linear model, else RK4 */
+    GEAR_APP_EXACT = 1, /* one exact (zero-order hold) step per tick:
+                           ~1 8x8 product, no substeps (gear_discrete.h) */
+    GEAR_APP_RK4 = 2    /* ceil(T / h_auto) classic RK4 substeps */
+} gear_app_stepper;
+
+typedef struct gear_app_config {
+    uint32_t period_us;         /* tick period T, us, >= 1 */
+    gear_app_stepper stepper;   /* AUTO chooses */
+    /* EXACT only: matrices for this T precomputed on the host (gearc
+     * --export-discrete, e.g. gear_table1_tick_1ms.h), or NULL to compute
+     * them at init (a matrix exponential: ~1e6 double flops, ~10 KiB of
+     * stack, once). Borrowed for the init call only. */
+    const gear_discrete_matrices *mats;
+} gear_app_config;
+
+/* The task's state, caller-owned (static on the firmware). The model keeps
+ * a pointer to params and the stepper to model: do not copy the struct
+ * after gear_app_init. Fields (ro) for the caller. */
 typedef struct gear_app {
-    gear_params params;  /* copy of the caller's parameters */
+    gear_params params;        /* copy of the caller's parameters */
     gear_model model;
-    gear_rk4 rk4;        /* state and step counter: t = n h */
-    double period_s;     /* tick period T, s */
-    uint32_t substeps;   /* RK4 steps per tick: ceil(T / h_auto) */
-    uint32_t done;       /* ticks processed */
-    uint32_t late;       /* ticks processed after the following tick fired */
-    float tin_Nm;        /* command in force, N m */
+    gear_app_stepper stepper;  /* EXACT or RK4 after init */
+    union {
+        gear_rk4 rk4;          /* RK4: state and counter, t = n h */
+        gear_discrete exact;   /* EXACT: state and counter, t = n T */
+    } step;
+    double period_s;           /* tick period T, s */
+    uint32_t substeps;         /* steps per tick: 1 (EXACT) or ceil(T/h_auto) */
+    uint32_t done;             /* ticks processed */
+    uint32_t late;             /* ticks processed after the following tick fired */
+    float tin_Nm;              /* command in force, N m */
     float tout_Nm;
 } gear_app;
 
-/* Validate p, start from rest at t = 0 with zero torques, and choose the
- * RK4 step h = gear_auto_step(model, T): the largest T/N that is accurate
- * (h |lambda_max| <= GEAR_AUTO_H_LAMBDA) and stable (h <= h_max).
- * period_us: the tick period T in microseconds, >= 1. Returns GEAR_OK or
- * a negative gear_error. */
-int gear_app_init(gear_app *self, const gear_params *p, uint32_t period_us);
+/* Validate p and cfg and start from rest at t = 0 with zero torques.
+ * RK4: step h = T / ceil(T / gear_auto_step(model, T)): accurate
+ * (h |lambda_max| <= GEAR_AUTO_H_LAMBDA) and stable (h <= h_max). EXACT:
+ * step T; cfg->mats, when given, must be for T (GEAR_ERR_RANGE otherwise).
+ * Returns GEAR_OK or a negative gear_error. */
+int gear_app_init(gear_app *self, const gear_params *p,
+                  const gear_app_config *cfg);
+
+/* The state and time after the ticks processed so far. */
+const gear_state *gear_app_state(const gear_app *self);
+double gear_app_time(const gear_app *self);
 
 /* One tick: read the command (port->read_command), hold it for the tick,
- * take `substeps` RK4 steps, publish. Returns 0 after a tick, 1 when the
+ * take one exact step or `substeps` RK4 steps, publish. Returns 0 after a tick, 1 when the
  * command source has ended (no step taken), GEAR_ERR_DIVERGED when the
- * state went non-finite. Cost: substeps RK4 steps + one publish. */
+ * state went non-finite. Cost: the step(s) + one publish. */
 int gear_app_tick(gear_app *self, const gear_port *port);
 
 /* Run the tick loop for up to n_ticks ticks of port->ticks(): tick k runs
@@ -93,7 +121,23 @@ int gear_cmd_script_read(void *script, float *tin_Nm, float *tout_Nm);
  * Returns GEAR_OK or a negative gear_error. Uses ~0.5 KiB of stack. */
 int gear_app_selftest(const gear_port *port);
 
+/* The same case with the exact stepper, one step of h = 1e-4 s per row
+ * (gear_discrete_init, GEAR_DISCRETE_EXACT): expected seed.csv within
+ * ~1e-12 (double), and bit-identical rows host/target. Final line
+ * "selftest-exact: ok rows=501". */
+int gear_app_selftest_exact(const gear_port *port);
+
 #define GEAR_SELFTEST_ROWS 500u          /* rows after t = 0 */
 #define GEAR_SELFTEST_STEPS_PER_ROW 59u  /* h = 1e-4 s / 59 */
+
+/* ------------------------------------------------------------- modes */
+
+/* Run one mode of the example (gear_app_main.c): "selftest",
+ * "selftest-exact", "periodic", "periodic-rk4", "periodic-header"; the
+ * periodic modes over gear_cmd_script_demo (the port's read_command must
+ * read it) for at most n_ticks ticks of 1 ms (UINT32_MAX: the whole
+ * script) with a final "<mode>: ok stepper=... ticks=... late=..." line.
+ * Returns 0 ok, 1 failure, 2 unknown mode. */
+int gear_app_main(const gear_port *port, const char *mode, uint32_t n_ticks);
 
 #endif /* GEAR_APP_H */

@@ -235,6 +235,8 @@ typedef struct gear_model {
     double h_max;                   /* (ro) largest stable RK4 step, s */
     double zeta_fast;               /* (ro) damping ratio of the fastest
                                        mode (estimate, capped at 0.5) */
+    double guard_kmb;               /* (ro) mesh stiffness the three
+                                       figures above were computed for */
     gear_mesh_coef mesh;            /* (ro) gear_model_set_mesh; linear
                                        after gear_model_init */
 } gear_model;

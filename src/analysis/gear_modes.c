@@ -11,6 +11,7 @@
  * MODEL_NOTES 11.
  */
 #include <complex.h>
+#include <dlfcn.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,13 +21,30 @@
 #define NZ 6
 #define TWO_PI 6.283185307179586476925286766559
 
-#ifdef GEARC_HAVE_LAPACK
-/* LAPACK (Fortran ABI), column-major. */
-extern void dgeev_(const char *jobvl, const char *jobvr, const int *n,
-                   double *a, const int *lda, double *wr, double *wi,
-                   double *vl, const int *ldvl, double *vr, const int *ldvr,
-                   double *work, const int *lwork, int *info);
-#endif
+/* LAPACK's dgeev (Fortran ABI, column-major), loaded on first use with
+ * dlopen: linking LAPACK (OpenBLAS on Debian) into gearc cost every batch
+ * run ~3 ms of start-up for a routine only --modes calls. */
+typedef void (*dgeev_fn)(const char *jobvl, const char *jobvr, const int *n,
+                         double *a, const int *lda, double *wr, double *wi,
+                         double *vl, const int *ldvl, double *vr,
+                         const int *ldvr, double *work, const int *lwork,
+                         int *info);
+
+static dgeev_fn load_dgeev(void)
+{
+    static const char *const libs[] = {"liblapack.so.3", "libopenblas.so.0",
+                                       "liblapack.so"};
+    static dgeev_fn fn;
+    size_t i;
+    for (i = 0; fn == NULL && i < sizeof libs / sizeof libs[0]; ++i) {
+        void *h = dlopen(libs[i], RTLD_NOW | RTLD_LOCAL);
+        if (h != NULL) {
+            /* POSIX's idiom for a function pointer from dlsym. */
+            *(void **)(&fn) = dlsym(h, "dgeev_");
+        }
+    }
+    return fn;
+}
 
 static const int ZI[NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
                            GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
@@ -69,12 +87,15 @@ static int by_frequency(const void *a, const void *b)
 
 int gear_modes_compute(const gear_params *p, gear_modes *out)
 {
-#ifdef GEARC_HAVE_LAPACK
+    const dgeev_fn dgeev_ = load_dgeev();
     double A[GEAR_NX][GEAR_NX], B[GEAR_NX][3];
     double a[NZ * NZ], wr[NZ], wi[NZ], vr[NZ * NZ], work[64 * NZ], dummy[1];
     const int n = NZ, lwork = 64 * NZ, one = 1;
     int info = 0, i, j;
     memset(out, 0, sizeof *out);
+    if (dgeev_ == NULL) {
+        return -1;
+    }
     gear_linear_system(p, A, B);
     for (i = 0; i < NZ; ++i) {
         for (j = 0; j < NZ; ++j) {
@@ -107,11 +128,6 @@ int gear_modes_compute(const gear_params *p, gear_modes *out)
     }
     qsort(out->mode, (size_t)out->n_modes, sizeof out->mode[0], by_frequency);
     return 0;
-#else
-    (void)p;
-    memset(out, 0, sizeof *out);
-    return -1;
-#endif
 }
 
 int gear_modes_report(const gear_run *r, const char *rpm, FILE *f)
@@ -136,8 +152,8 @@ int gear_modes_report(const gear_run *r, const char *rpm, FILE *f)
         have_speed = 1;
     }
     if (gear_modes_compute(p, &md) != 0) {
-        fprintf(stderr, "gearc: --modes needs LAPACK: install liblapack-dev "
-                        "(apt-get install liblapack-dev) and rebuild\n");
+        fprintf(stderr, "gearc: --modes needs LAPACK at run time: install "
+                        "liblapack3 (apt-get install liblapack3)\n");
         return 2;
     }
     fprintf(f, "%s: modes of the linear model (eigenvalues of the 8 x 8 "

@@ -21,6 +21,15 @@
 #define GEAR_TWO_PI_LO GEAR_R(2.4492935982947064e-16)
 #endif
 
+/* Where a fused multiply-add is fast (C99's FP_FAST_FMA[F], or GCC's
+ * __FP_FAST_FMA[F]: Cortex-M4F, x86 with -mfma) it gives a product's
+ * rounding error in one operation, the same exact value as Dekker's split. */
+#if GEAR_REAL_IS_FLOAT && (defined(FP_FAST_FMAF) || defined(__FP_FAST_FMAF))
+#define GEAR_FMA(a, b, c) fmaf(a, b, c)
+#elif !GEAR_REAL_IS_FLOAT && (defined(FP_FAST_FMA) || defined(__FP_FAST_FMA))
+#define GEAR_FMA(a, b, c) fma(a, b, c)
+#endif
+
 /* s + e = a + b exactly. */
 static inline void gear_two_sum(gear_real a, gear_real b, gear_real *s,
                                 gear_real *e)
@@ -44,12 +53,18 @@ static inline void gear_fast_two_sum(gear_real a, gear_real b, gear_real *s,
 static inline void gear_two_prod(gear_real a, gear_real b, gear_real *p,
                                  gear_real *e)
 {
+#ifdef GEAR_FMA
+    const gear_real prod = a * b;
+    *e = GEAR_FMA(a, b, -prod);
+    *p = prod;
+#else
     const gear_real ca = GEAR_SPLITTER * a, cb = GEAR_SPLITTER * b;
     const gear_real ah = ca - (ca - a), al = a - ah;
     const gear_real bh = cb - (cb - b), bl = b - bh;
     const gear_real prod = a * b;
     *e = ((ah * bh - prod) + ah * bl + al * bh) + al * bl;
     *p = prod;
+#endif
 }
 
 /* p + e = a * b exactly, with a split beforehand as ah + al (ah = a's upper
@@ -57,11 +72,17 @@ static inline void gear_two_prod(gear_real a, gear_real b, gear_real *p,
 static inline void gear_two_prod_split(gear_real a, gear_real ah, gear_real al,
                                        gear_real b, gear_real *p, gear_real *e)
 {
+#ifdef GEAR_FMA
+    (void)ah;
+    (void)al;
+    gear_two_prod(a, b, p, e);
+#else
     const gear_real cb = GEAR_SPLITTER * b;
     const gear_real bh = cb - (cb - b), bl = b - bh;
     const gear_real prod = a * b;
     *e = ((ah * bh - prod) + ah * bl + al * bh) + al * bl;
     *p = prod;
+#endif
 }
 
 /* s + e = a + b exactly: gear_fast_two_sum when |a| >= |b| (the usual

@@ -18,14 +18,18 @@
 static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
                                 GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
 
-/* Rows of the step's vector product: in float all 8 (two 4-wide vectors
- * with SSE/NEON), in double the 6 of z (three 2-wide), the rigid-body rows
- * written out. Either way the same sums. */
-#if GEAR_REAL_IS_FLOAT
-#define PRODUCT_ROWS GEAR_NX
-#else
-#define PRODUCT_ROWS GEAR_NZ
+/* Rows of the step's column-wise product: 6 (those of z; the two
+ * rigid-body rows written out without their zeros: fewest operations, best
+ * on scalar FPUs such as the Cortex-M4F's and with 2-wide double vectors),
+ * or 8 (whole 4-wide float vectors: on x86 SSE a float step takes 11 ns
+ * instead of 13). The same sums either way. Configurable like gear_config.h. */
+#ifndef GEAR_DISCRETE_ROWS
+#define GEAR_DISCRETE_ROWS 6
 #endif
+#if GEAR_DISCRETE_ROWS != 6 && GEAR_DISCRETE_ROWS != 8
+#error "GEAR_DISCRETE_ROWS must be 6 or 8"
+#endif
+#define PRODUCT_ROWS GEAR_DISCRETE_ROWS
 
 /* Row order of the step coefficients (gear_discrete_coef): pairs that sit
  * side by side in the state, then the two rigid-body rows. */

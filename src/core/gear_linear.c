@@ -183,7 +183,7 @@ void gear_stability_figures(const gear_params *p, double *lambda_max,
         lo = hi;
         hi *= 2.0;
     }
-    for (i = 0; i < 48; ++i) {
+    for (i = 0; i < 32; ++i) { /* bracket / 2^32: h_max to ~1e-9 relative */
         const double mid = 0.5 * (lo + hi);
         if (vibration_rk4_radius(Az, mid) <= 1.0 + GEAR_STABLE_TOL) {
             lo = mid;

@@ -298,14 +298,14 @@ int gear_model_set_mesh(gear_model *self, const gear_mesh *g)
     c.nudge = (gear_real)(1e-3 * seg);
     c.tol = GEAR_R(16.0) * R_EPS;
     self->mesh = c;
-    if (!is_zero(k_peak - p->kmb)) {
+    if (!is_zero(k_peak - self->guard_kmb)) {
+        /* The guard follows the stiffest the mesh gets (a few 1e5 flops:
+         * only when that changes). */
         gear_params q = *p;
         q.kmb = k_peak;
         gear_stability_figures(&q, &self->lambda_max, &self->h_max);
         self->zeta_fast = gear_fast_mode_damping(&q, self->lambda_max);
-    } else {
-        gear_stability_figures(p, &self->lambda_max, &self->h_max);
-        self->zeta_fast = gear_fast_mode_damping(p, self->lambda_max);
+        self->guard_kmb = k_peak;
     }
     return GEAR_OK;
 }

@@ -32,6 +32,7 @@ int gear_model_init(gear_model *self, const gear_params *p)
     gear_profile_const(&self->tout, GEAR_R(0.0));
     gear_stability_figures(p, &self->lambda_max, &self->h_max);
     self->zeta_fast = gear_fast_mode_damping(p, self->lambda_max);
+    self->guard_kmb = p->kmb;
     gear_mesh_reset(&self->mesh);
     return GEAR_OK;
 }

@@ -387,9 +387,16 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
     gear_sun_quiet(a->ctx, a->mem, a->stepper);
     ARK_CHECK(a, "SetUserData", GEAR_ARK(a->stepper, SetUserData)(a->mem, &a->d),
               0.0, msg);
-    /* steps per output interval: the fixed step needs steps_per_row plus
-     * the corner splits (a negative limit switches the test off) */
+    /* steps per output interval (ARKode's limit is per Evolve call): the
+     * adaptive solvers GEAR_ARKODE_MAX_STEPS, or GEAR_ARKODE_MAX_RATE per
+     * simulated second on long rows; the fixed step steps_per_row plus the
+     * corner splits (a negative limit switches the test off) */
     max_steps = GEAR_ARKODE_MAX_STEPS;
+    if (r->c->output_dt * GEAR_ARKODE_MAX_RATE > (double)max_steps) {
+        max_steps = r->c->output_dt * GEAR_ARKODE_MAX_RATE < 1e15
+                        ? (long)(r->c->output_dt * GEAR_ARKODE_MAX_RATE)
+                        : -1L;
+    }
     if (a->kind == ARK_KIND_RK4) {
         max_steps = r->steps_per_row < 1000000000000000ULL
                         ? (long)r->steps_per_row + 64L

@@ -6,6 +6,7 @@
  * known length (2 instructions per iteration) measures instructions per
  * SysTick count first. Figures include the loop and call overhead (~4
  * instructions per step). Without -icount the numbers are host time.
+ * SysTick must run (main starts it at 1 kHz).
  */
 #include <stdint.h>
 
@@ -85,37 +86,84 @@ static int mps2_ignore_cmd(void *ctx, float *tin_Nm, float *tout_Nm)
     return 0;
 }
 
-static void mps2_bench_tick(uint64_t calib)
+static void mps2_bench_u32(const char *label, uint32_t v)
+{
+    char line[64];
+    char *q = gear_fmt_str(line, "bench: ");
+    q = gear_fmt_str(q, label);
+    q = gear_fmt_str(q, "=");
+    q = gear_fmt_u32(q, v);
+    (void)gear_fmt_str(q, "\n");
+    mps2_sh_write0(line);
+}
+
+/* One 1 ms tick of the periodic task with RK4 substeps (no publish). */
+static void mps2_bench_rk4_tick(uint64_t calib)
 {
     static gear_app app; /* ~0.5 KiB: keep it off the stack */
+    const gear_app_config cfg = {1000u, GEAR_APP_RK4, NULL};
     gear_params p;
     gear_port port = {0};
     port.read_command = mps2_ignore_cmd;
     gear_params_table1(&p);
-    if (gear_app_init(&app, &p, 1000u) != GEAR_OK) {
+    if (gear_app_init(&app, &p, &cfg) != GEAR_OK) {
         return;
     }
+    app.tin_Nm = 35.0f;
     gear_model_set_torques(&app.model, GEAR_R(35.0), GEAR_R(0.0));
-    mps2_bench_line("instr_per_tick_1ms", mps2_elapsed_tick(&app, &port), 1u,
+    mps2_bench_line("instr_per_tick_1ms_rk4", mps2_elapsed_tick(&app, &port), 1u,
                     calib);
-    {
-        char line[64];
-        char *q = gear_fmt_str(line, "bench: substeps_per_tick=");
-        q = gear_fmt_u32(q, app.substeps);
-        (void)gear_fmt_str(q, "\n");
-        mps2_sh_write0(line);
-    }
+    mps2_bench_u32("substeps_per_tick_rk4", app.substeps);
 }
 
-int mps2_bench(uint32_t steps)
+static uint64_t mps2_elapsed_exact(gear_discrete *d, uint32_t steps,
+                                   int alternate)
+{
+    uint64_t c0 = mps2_systick_cycles();
+    uint32_t i;
+    for (i = 0u; i < steps; ++i) {
+        /* alternate: a new command every tick (the held terms recomputed) */
+        const gear_real tin = (alternate && (i & 1u)) ? GEAR_R(34.0) : GEAR_R(35.0);
+        gear_discrete_step_torques(d, tin, GEAR_R(0.0));
+    }
+    return mps2_systick_cycles() - c0;
+}
+
+/* The exact 1 ms tick: init cost (matrix exponential at boot) and one
+ * step with held and with changing torques. */
+static void mps2_bench_exact(uint32_t steps, uint64_t calib)
+{
+    static gear_params p;
+    static gear_model m;
+    static gear_discrete d;
+    gear_state s0;
+    uint64_t c0;
+    int err;
+    gear_params_table1(&p);
+    if (gear_model_init(&m, &p) != GEAR_OK ||
+        gear_state_init(&s0, &m, GEAR_START_REST, 0.0, 0.0, 0.0) != GEAR_OK) {
+        return;
+    }
+    c0 = mps2_systick_cycles();
+    err = gear_discrete_init(&d, &m, &s0, 1e-3, 0.0, GEAR_DISCRETE_EXACT);
+    mps2_bench_line("instr_exact_init", mps2_systick_cycles() - c0, 1u, calib);
+    if (err != GEAR_OK) {
+        return;
+    }
+    (void)mps2_elapsed_exact(&d, 10u, 0);
+    mps2_bench_line("instr_per_exact_tick", mps2_elapsed_exact(&d, steps, 0),
+                    steps, calib);
+    mps2_bench_line("instr_per_exact_tick_new_torque",
+                    mps2_elapsed_exact(&d, steps, 1), steps, calib);
+    mps2_bench_u32("sizeof_discrete", (uint32_t)sizeof(gear_discrete));
+}
+
+static int mps2_bench_rk4(uint32_t steps, uint64_t calib)
 {
     gear_params p;
     gear_model m;
     gear_state s0;
     gear_rk4 rk;
-    uint64_t calib = mps2_elapsed_calib();
-    mps2_bench_sizes();
-    mps2_bench_line("instr_per_systick_count", 1u, 1u, calib);
     gear_params_table1(&p);
     if (gear_model_init(&m, &p) != GEAR_OK ||
         gear_state_init(&s0, &m, GEAR_START_REST, 0.0, 0.0, 0.0) != GEAR_OK) {
@@ -128,6 +176,21 @@ int mps2_bench(uint32_t steps)
     (void)mps2_elapsed_steps(&rk, 100u); /* warm up: leave the zero state */
     mps2_bench_line("instr_per_rk4_step", mps2_elapsed_steps(&rk, steps), steps,
                     calib);
-    mps2_bench_tick(calib);
     return MPS2_EXIT_OK;
+}
+
+int mps2_bench(uint32_t steps, unsigned what)
+{
+    uint64_t calib = mps2_elapsed_calib();
+    int rc = MPS2_EXIT_OK;
+    mps2_bench_sizes();
+    mps2_bench_line("instr_per_systick_count", 1u, 1u, calib);
+    if (what & MPS2_BENCH_RK4) {
+        rc = mps2_bench_rk4(steps, calib);
+        mps2_bench_rk4_tick(calib);
+    }
+    if (what & MPS2_BENCH_EXACT) {
+        mps2_bench_exact(steps, calib);
+    }
+    return rc;
 }

@@ -1,11 +1,12 @@
 /*
  * main.c - the MPS2 image: binds the board to a gear_port and runs one mode
  * chosen on the semihosting command line (QEMU: -append "MODE [N]"):
- *   selftest        Table 1 self-test rows (default)
- *   periodic [N]    1 kHz SysTick task over the scripted demo commands,
- *                   N ticks at most (default: the whole script)
- *   bench [N]       instructions per RK4 step, N steps (default 1000);
- *                   run under QEMU -icount shift=0
+ *   selftest, selftest-exact, periodic [N], periodic-rk4 [N],
+ *   periodic-header [N]   the example's modes (app/gear_app_main.c); the
+ *                   periodic ones run on the 1 kHz SysTick, N ticks at most
+ *   bench [N]       instructions per RK4 step (N steps, default 1000) and
+ *                   per exact tick; run under QEMU -icount shift=0
+ *   bench-rk4 [N], bench-exact [N]   one of the two (profile_step.sh)
  *   fault           execute an undefined instruction (tests fault.c)
  * Exit code (semihosting): 0 ok, 1 failure, 2 bad mode, 3 fault.
  */
@@ -16,7 +17,7 @@
 #include "gear_port.h"
 #include "mps2.h"
 
-#define MPS2_TICK_HZ 1000u
+#define MPS2_TICK_HZ 1000u /* the example's 1 ms tick */
 
 /* Board context behind the gear_port (owned here, static). */
 typedef struct mps2_port_ctx {
@@ -61,36 +62,6 @@ static const gear_port mps2_port = {&mps2_ctx, mps2_port_ticks,
                                     mps2_port_wait, mps2_port_write,
                                     mps2_port_read, mps2_port_publish};
 
-static void mps2_report_periodic(const gear_app *app, int rc)
-{
-    char line[128];
-    char *p = gear_fmt_str(line, rc == 0 ? "periodic: ok" : "periodic: FAIL");
-    p = gear_fmt_str(p, " ticks=");
-    p = gear_fmt_u32(p, app->done);
-    p = gear_fmt_str(p, " substeps=");
-    p = gear_fmt_u32(p, app->substeps);
-    p = gear_fmt_str(p, " late=");
-    p = gear_fmt_u32(p, app->late);
-    (void)gear_fmt_str(p, "\n");
-    mps2_sh_write0(line);
-}
-
-static int mps2_run_periodic(uint32_t n_ticks)
-{
-    static gear_app app; /* caller-owned task state, ~0.5 KiB */
-    gear_params p;
-    int rc;
-    gear_params_table1(&p);
-    gear_cmd_script_demo(&mps2_ctx.script);
-    rc = gear_app_init(&app, &p, 1000000u / MPS2_TICK_HZ);
-    if (rc == GEAR_OK) {
-        mps2_systick_start(MPS2_CORE_HZ, MPS2_TICK_HZ);
-        rc = gear_app_run(&app, &mps2_port, n_ticks);
-    }
-    mps2_report_periodic(&app, rc);
-    return rc == GEAR_OK ? MPS2_EXIT_OK : MPS2_EXIT_FAIL;
-}
-
 /* ------------------------------------------------- command-line parsing */
 
 static const char *mps2_skip_word(const char *s)
@@ -127,24 +98,44 @@ static uint32_t mps2_arg_u32(const char *mode, uint32_t dflt)
     return v;
 }
 
-static int mps2_dispatch(const char *mode)
+/* First word of s into out (at most n - 1 chars). */
+static void mps2_first_word(const char *s, char *out, uint32_t n)
 {
-    if (*mode == '\0' || mps2_word_is(mode, "selftest")) {
-        return gear_app_selftest(&mps2_port) == GEAR_OK ? MPS2_EXIT_OK
-                                                        : MPS2_EXIT_FAIL;
+    uint32_t i = 0u;
+    while (s[i] != '\0' && s[i] != ' ' && i + 1u < n) {
+        out[i] = s[i];
+        ++i;
     }
-    if (mps2_word_is(mode, "periodic")) {
-        return mps2_run_periodic(mps2_arg_u32(mode, UINT32_MAX));
+    out[i] = '\0';
+}
+
+static int mps2_dispatch(const char *args)
+{
+    char mode[24];
+    int rc;
+    mps2_first_word(args, mode, sizeof mode);
+    if (mode[0] == '\0') {
+        return gear_app_main(&mps2_port, "selftest", 0u);
     }
     if (mps2_word_is(mode, "bench")) {
-        mps2_systick_start(MPS2_CORE_HZ, MPS2_TICK_HZ);
-        return mps2_bench(mps2_arg_u32(mode, 1000u));
+        return mps2_bench(mps2_arg_u32(args, 1000u),
+                          MPS2_BENCH_RK4 | MPS2_BENCH_EXACT);
+    }
+    if (mps2_word_is(mode, "bench-rk4")) {
+        return mps2_bench(mps2_arg_u32(args, 1000u), MPS2_BENCH_RK4);
+    }
+    if (mps2_word_is(mode, "bench-exact")) {
+        return mps2_bench(mps2_arg_u32(args, 1000u), MPS2_BENCH_EXACT);
     }
     if (mps2_word_is(mode, "fault")) {
         __asm__ volatile("udf #0");
     }
-    mps2_sh_write0("usage: selftest | periodic [N] | bench [N] | fault\n");
-    return MPS2_EXIT_USAGE;
+    rc = gear_app_main(&mps2_port, mode, mps2_arg_u32(args, UINT32_MAX));
+    if (rc == 2) {
+        mps2_sh_write0("usage: selftest | selftest-exact | periodic [N] | "
+                       "periodic-rk4 [N] | periodic-header [N] | bench[-rk4|-exact] [N] | fault\n");
+    }
+    return rc;
 }
 
 int main(void)
@@ -154,6 +145,8 @@ int main(void)
     if (mps2_sh_cmdline(cmdline, sizeof cmdline) != 0) {
         cmdline[0] = '\0';
     }
+    gear_cmd_script_demo(&mps2_ctx.script);
+    mps2_systick_start(MPS2_CORE_HZ, MPS2_TICK_HZ);
     /* QEMU passes "<image path> <-append text>": skip the image path. */
     return mps2_dispatch(mps2_skip_word(cmdline));
 }

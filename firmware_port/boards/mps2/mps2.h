@@ -55,9 +55,13 @@ void mps2_systick_wait(uint32_t seen);
  * escalation to HardFault) and the divide-by-zero trap. */
 void mps2_faults_enable(void);
 
-/* Benchmarks of the core on this CPU (bench.c); prints through
- * semihosting. Meaningful under QEMU -icount shift=0 (1 instruction per
- * ns of virtual time). Returns 0. */
-int mps2_bench(uint32_t steps);
+/* Benchmarks of the core on this CPU (bench.c), printed through
+ * semihosting: what = MPS2_BENCH_RK4 (steps RK4 steps, one RK4 tick),
+ * MPS2_BENCH_EXACT (exact init, steps exact ticks) or both. Meaningful
+ * under QEMU -icount shift=0 (1 instruction per ns of virtual time).
+ * Returns an MPS2_EXIT_ code. */
+#define MPS2_BENCH_RK4 1u
+#define MPS2_BENCH_EXACT 2u
+int mps2_bench(uint32_t steps, unsigned what);
 
 #endif /* MPS2_H */

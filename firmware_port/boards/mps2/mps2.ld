@@ -13,7 +13,7 @@ MEMORY
     RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
 
-_stack_size = 0x4000; /* 16 KiB main stack */
+_stack_size = 0x8000; /* 32 KiB main stack (gear_discrete_init: ~10 KiB) */
 
 SECTIONS
 {

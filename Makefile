@@ -11,7 +11,7 @@ PARAMS     ?= examples/table1.params
 LINT_SOURCES = $(wildcard src/core/*.c src/host/*.c src/cli/*.c src/hil/*.c src/offline/*.c src/analysis/*.c)
 lint:
 	cmake -S . -B $(BUILD) -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
-	cppcheck --quiet --enable=warning,performance,portability --std=c99 --error-exitcode=1 \
+	cppcheck --quiet --enable=warning,performance,portability --std=c99 --error-exitcode=1 -UGEAR_USER_CONFIG \
 	  --inline-suppr --suppressions-list=.cppcheck-suppressions -Iinclude -Isrc/host -Isrc/cli -Isrc/hil \
 	  src/core src/host src/cli src/hil $(wildcard src/offline src/analysis)
 	clang-tidy -p $(BUILD) --quiet $(LINT_SOURCES)
@@ -35,6 +35,8 @@ test: deps
 	cmake --build $(BUILD) -j $(JOBS)
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	$(MAKE) --no-print-directory test-asan
+	$(MAKE) --no-print-directory lint
+	./tools/format_check.sh
 	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(FUZZ_SMOKE_SECONDS)
 
 ## the whole C test suite again under AddressSanitizer + UBSan

@@ -148,20 +148,27 @@ int main(int argc, char **argv)
     printf("rk4 (%s) h = %.4g s, ns/step median (min) of %d runs: stage-wise "
            "%.1f (%.1f), propagator %.1f (%.1f): x%.1f; after %ld steps they "
            "differ by %.2g relative\n",
-           type, h, RUNS, ns_sw, m_sw, ns_pr, m_pr, ns_sw / ns_pr, STEPS, worst);
-    printf("exact (%s) h = 1e-4 s, 3000 rpm: %.1f (%.1f) ns/step with profiles, "
-           "%.1f (%.1f) ns/tick with held torques\n",
-           type, ns_ex, m_ex, ns_tick, m_tick);
+           type, h, RUNS, ns_sw, m_sw, ns_pr, m_pr, ns_sw / ns_pr, STEPS,
+           worst);
+    printf(
+        "exact (%s) h = 1e-4 s, 3000 rpm: %.1f (%.1f) ns/step with profiles, "
+        "%.1f (%.1f) ns/tick with held torques\n",
+        type, ns_ex, m_ex, ns_tick, m_tick);
     if (argc >= 3) {
         static const char *const solvers[] = {"exact", "rk4", "rk4-stagewise"};
         char *version[] = {argv[1], (char *)"--version", NULL};
         size_t k;
         const double v = time_process(version, &mn);
-        printf("whole process, median (min) of %d: gearc --version %.2f (%.2f) ms\n",
+        printf("whole process, median (min) of %d: gearc --version %.2f (%.2f) "
+               "ms\n",
                SPAWNS, v, mn);
         for (k = 0; k < sizeof solvers / sizeof solvers[0]; ++k) {
-            char *cmd[] = {argv[1], (char *)"--batch", argv[2], (char *)"--solver",
-                           (char *)solvers[k], NULL};
+            char *cmd[] = {argv[1],
+                           (char *)"--batch",
+                           argv[2],
+                           (char *)"--solver",
+                           (char *)solvers[k],
+                           NULL};
             const double t = time_process(cmd, &mn);
             printf("  gearc --batch %s --solver %s: %.2f (%.2f) ms\n", argv[2],
                    solvers[k], t, mn);

@@ -49,9 +49,10 @@ int main(void)
         }
     }
     qsort(ns, RUNS, sizeof ns[0], cmp);
-    printf("rk4 step (%s, stage-wise): median %.1f ns/step (min %.1f, max %.1f) "
-           "over %d runs of %ld steps\n",
-           sizeof(gear_real) == 4 ? "float" : "double", ns[RUNS / 2], ns[0],
-           ns[RUNS - 1], RUNS, STEPS);
+    printf(
+        "rk4 step (%s, stage-wise): median %.1f ns/step (min %.1f, max %.1f) "
+        "over %d runs of %ld steps\n",
+        sizeof(gear_real) == 4 ? "float" : "double", ns[RUNS / 2], ns[0],
+        ns[RUNS - 1], RUNS, STEPS);
     return 0;
 }

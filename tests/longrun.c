@@ -27,7 +27,8 @@ int main(int argc, char **argv)
         return 1;
     }
     gear_model_set_torques(&m, GEAR_R(35.0), GEAR_R(70.0));
-    if (gear_state_init(&s, &m, GEAR_START_STEADY, omega0, 0.0, 0.0) != GEAR_OK) {
+    if (gear_state_init(&s, &m, GEAR_START_STEADY, omega0, 0.0, 0.0) !=
+        GEAR_OK) {
         return 1;
     }
     h = gear_auto_step(&m, 1e-4);

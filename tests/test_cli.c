@@ -43,12 +43,14 @@ static int gearc(const char *args, char *out, size_t out_len, char *err,
     f = fopen(path, "r");
     n = f ? fread(out, 1, out_len - 1, f) : 0;
     out[n] = '\0';
-    if (f) fclose(f);
+    if (f)
+        fclose(f);
     snprintf(path, sizeof path, "%s/err.txt", dir);
     f = fopen(path, "r");
     n = f ? fread(err, 1, err_len - 1, f) : 0;
     err[n] = '\0';
-    if (f) fclose(f);
+    if (f)
+        fclose(f);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -64,8 +66,8 @@ static void write_file(const char *name, const char *text)
 }
 
 #define MODEL                                                                  \
-    "Im = 0.0012\nIp = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 163.33\n"        \
-    "qc = 0.06\nkmb = 485303730.0\nqmb = 9429.55\nrp = 0.015\nrg = 0.03\n"    \
+    "Im = 0.0012\nIp = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 163.33\n"         \
+    "qc = 0.06\nkmb = 485303730.0\nqmb = 9429.55\nrp = 0.015\nrg = 0.03\n"     \
     "fc = 2333.33\n"
 /* MODEL is 11 lines; line 12 is the first after it. */
 
@@ -75,31 +77,53 @@ typedef struct bad_case {
 } bad_case;
 
 static const bad_case bad[] = {
-    {MODEL "Tin = 35\nt_end = 0.01\nkmbb = 3\n", "bad.params:14: key 'kmbb': unknown key (did you mean 'kmb'?)"},
-    {MODEL "Tin = 35\nt_end = 0.01\nkc = 3\n", "bad.params:14: key 'kc': duplicate key (first set at line 5)"},
-    {"Im = 0.0012\nTin = 35\nt_end = 0.01\n", "bad.params:3: key 'Ip': missing required key"},
-    {MODEL "Tin = abc\nt_end = 0.01\n", "bad.params:12: key 'Tin': not a number"},
-    {MODEL "Tin = 35 Nm\nt_end = 0.01\n", "bad.params:12: key 'Tin': trailing garbage"},
-    {MODEL "Tin = 1,5\nt_end = 0.01\n", "bad.params:12: key 'Tin': trailing garbage"},
-    {MODEL "Tin = nan\nt_end = 0.01\n", "bad.params:12: key 'Tin': NaN and inf"},
-    {MODEL "Tin = -inf\nt_end = 0.01\n", "bad.params:12: key 'Tin': NaN and inf"},
-    {MODEL "Tin = 1e400\nt_end = 0.01\n", "bad.params:12: key 'Tin': out of range"},
-    {MODEL "Tin = 0x10\nt_end = 0.01\n", "bad.params:12: key 'Tin': hexadecimal"},
-    {MODEL "Tin = 35\nt_end = -1\n", "bad.params:13: key 't_end': out of range"},
-    {MODEL "Tin = 35\nt_end = 0.01\nIm = 0\n", "bad.params:14: key 'Im': duplicate key"},
+    {MODEL "Tin = 35\nt_end = 0.01\nkmbb = 3\n",
+     "bad.params:14: key 'kmbb': unknown key (did you mean 'kmb'?)"},
+    {MODEL "Tin = 35\nt_end = 0.01\nkc = 3\n",
+     "bad.params:14: key 'kc': duplicate key (first set at line 5)"},
+    {"Im = 0.0012\nTin = 35\nt_end = 0.01\n",
+     "bad.params:3: key 'Ip': missing required key"},
+    {MODEL "Tin = abc\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin': not a number"},
+    {MODEL "Tin = 35 Nm\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin': trailing garbage"},
+    {MODEL "Tin = 1,5\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin': trailing garbage"},
+    {MODEL "Tin = nan\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin': NaN and inf"},
+    {MODEL "Tin = -inf\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin': NaN and inf"},
+    {MODEL "Tin = 1e400\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin': out of range"},
+    {MODEL "Tin = 0x10\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin': hexadecimal"},
+    {MODEL "Tin = 35\nt_end = -1\n",
+     "bad.params:13: key 't_end': out of range"},
+    {MODEL "Tin = 35\nt_end = 0.01\nIm = 0\n",
+     "bad.params:14: key 'Im': duplicate key"},
     {"Im = 0\nIp = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 163.33\nqc = 0.06\n"
      "kmb = 4e8\nqmb = 9429.55\nrp = 0.015\nrg = 0.03\nTin = 3\nt_end = 1\n",
      "bad.params:1: key 'Im': out of range: must be > 0"},
-    {MODEL "Tin_profile = pwl 0 0 0.002 35 0.001 10\nt_end = 0.01\n", "bad.params:12: key 'Tin_profile': profile times decrease"},
-    {MODEL "Tin_profile = pwl 0 0 0.002\nt_end = 0.01\n", "bad.params:12: key 'Tin_profile': pwl needs pairs"},
-    {MODEL "Tin_profile = file missing.csv\nt_end = 0.01\n", "bad.params:12: key 'Tin_profile': profile file unreadable"},
-    {MODEL "Tin_profile = ramp 1 2\nt_end = 0.01\n", "bad.params:12: key 'Tin_profile': unknown profile"},
-    {MODEL "Tin_profile = sine 1 2\nt_end = 0.01\n", "bad.params:12: key 'Tin_profile': sine needs"},
-    {MODEL "Tin = 35\nt_end = 0.01\nstart = moving\n", "bad.params:14: key 'start': expected 'rest' or 'steady'"},
-    {MODEL "Tin = 35\nt_end = 0.01\nTin_profile = pwl 0 1\n", "bad.params:14: key 'Tin_profile': give either"},
-    {MODEL "Tin = 35\nt_end = 0.01\njust some words\n", "bad.params:14: expected 'key = value'"},
-    {MODEL "Tin = 35\nt_end = 0.01\ndt = 0.001\n", "bad.params:14: key 'dt': dt = 0.001 s is above the RK4 stability limit"},
-    {MODEL "Tin = 35\nt_end = 0.01\ndt = 3e-5\n", "bad.params:14: key 'dt': dt = 3.0000000000000001e-05 s must divide"},
+    {MODEL "Tin_profile = pwl 0 0 0.002 35 0.001 10\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin_profile': profile times decrease"},
+    {MODEL "Tin_profile = pwl 0 0 0.002\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin_profile': pwl needs pairs"},
+    {MODEL "Tin_profile = file missing.csv\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin_profile': profile file unreadable"},
+    {MODEL "Tin_profile = ramp 1 2\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin_profile': unknown profile"},
+    {MODEL "Tin_profile = sine 1 2\nt_end = 0.01\n",
+     "bad.params:12: key 'Tin_profile': sine needs"},
+    {MODEL "Tin = 35\nt_end = 0.01\nstart = moving\n",
+     "bad.params:14: key 'start': expected 'rest' or 'steady'"},
+    {MODEL "Tin = 35\nt_end = 0.01\nTin_profile = pwl 0 1\n",
+     "bad.params:14: key 'Tin_profile': give either"},
+    {MODEL "Tin = 35\nt_end = 0.01\njust some words\n",
+     "bad.params:14: expected 'key = value'"},
+    {MODEL "Tin = 35\nt_end = 0.01\ndt = 0.001\n",
+     "bad.params:14: key 'dt': dt = 0.001 s is above the RK4 stability limit"},
+    {MODEL "Tin = 35\nt_end = 0.01\ndt = 3e-5\n",
+     "bad.params:14: key 'dt': dt = 3.0000000000000001e-05 s must divide"},
     {"# only a comment\n\n", "bad.params:2: empty file"},
     {"", "bad.params:1: empty file"},
 };
@@ -109,10 +133,12 @@ START_TEST(bad_file_gives_exit_2_and_file_line)
     char out[4096], err[4096];
     int rc;
     write_file("bad.params", bad[_i].text);
-    rc = gearc("--batch bad.params -o result.csv", out, sizeof out, err, sizeof err);
+    rc = gearc("--batch bad.params -o result.csv", out, sizeof out, err,
+               sizeof err);
     ck_assert_msg(rc == 2, "case %d: exit %d, stderr: %s", _i, rc, err);
     ck_assert_msg(strstr(err, bad[_i].expect) != NULL,
-                  "case %d: expected '%s' in stderr: %s", _i, bad[_i].expect, err);
+                  "case %d: expected '%s' in stderr: %s", _i, bad[_i].expect,
+                  err);
     ck_assert_str_eq(out, "");
     ck_assert_int_ne(access("result.csv", F_OK), 0);
 }
@@ -122,17 +148,21 @@ START_TEST(profile_file_error_names_its_line)
 {
     char out[4096], err[4096];
     write_file("prof.csv", "t,value\n0,0\n0.001,35\n0.0005,1\n");
-    write_file("bad.params", MODEL "Tin_profile = file prof.csv\nt_end = 0.01\n");
-    ck_assert_int_eq(gearc("--batch bad.params", out, sizeof out, err, sizeof err), 2);
-    ck_assert_msg(strstr(err, "prof.csv:4: key 'Tin_profile': profile times decrease"),
-                  "%s", err);
+    write_file("bad.params",
+               MODEL "Tin_profile = file prof.csv\nt_end = 0.01\n");
+    ck_assert_int_eq(
+        gearc("--batch bad.params", out, sizeof out, err, sizeof err), 2);
+    ck_assert_msg(
+        strstr(err, "prof.csv:4: key 'Tin_profile': profile times decrease"),
+        "%s", err);
 }
 END_TEST
 
 START_TEST(unreadable_and_directory)
 {
     char out[4096], err[4096];
-    ck_assert_int_eq(gearc("--batch nothere.params", out, sizeof out, err, sizeof err), 2);
+    ck_assert_int_eq(
+        gearc("--batch nothere.params", out, sizeof out, err, sizeof err), 2);
     ck_assert_ptr_nonnull(strstr(err, "nothere.params:0: cannot open"));
     ck_assert_int_eq(gearc("--batch .", out, sizeof out, err, sizeof err), 2);
     ck_assert_ptr_nonnull(strstr(err, "is a directory"));
@@ -150,7 +180,8 @@ START_TEST(table1_end_to_end)
     size_t n;
     int rows = 0;
     const char *p;
-    snprintf(args, sizeof args, "--batch %s/examples/table1.params", GEAR_SOURCE_DIR);
+    snprintf(args, sizeof args, "--batch %s/examples/table1.params",
+             GEAR_SOURCE_DIR);
     ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
     {
         static const char header[] =
@@ -198,7 +229,8 @@ START_TEST(check_summary_help_version)
 {
     static char out[1 << 16];
     char err[8192], args[600];
-    snprintf(args, sizeof args, "--check %s/examples/table1.params", GEAR_SOURCE_DIR);
+    snprintf(args, sizeof args, "--check %s/examples/table1.params",
+             GEAR_SOURCE_DIR);
     ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
     ck_assert_ptr_nonnull(strstr(out, "RK4 stability limit h_max"));
     ck_assert_ptr_nonnull(strstr(out, "kmb"));
@@ -226,7 +258,8 @@ START_TEST(buffer_without_nul_terminator)
     ck_assert_ptr_nonnull(buf);
     memcpy(buf, text, sizeof text - 1);
     ck_assert_int_ne(gear_case_load_buffer(&c, "x.params", buf, sizeof text - 1,
-                                           NULL, 0, msg), 0);
+                                           NULL, 0, msg),
+                     0);
     ck_assert_str_eq(msg, "x.params:2: expected 'key = value', got 'T'");
     gear_case_free(&c);
     free(buf);
@@ -236,11 +269,14 @@ END_TEST
 START_TEST(crlf_and_bom_accepted)
 {
     char out[1 << 14], err[4096];
-    write_file("crlf.params",
-               "\xEF\xBB\xBFIm = 0.0012\r\nIp = 0.0012\r\nIg = 0.002\r\nIL = 0.0016\r\n"
-               "kc = 163.33\r\nqc = 0.06\r\nkmb = 485303730.0\r\nqmb = 9429.55\r\n"
-               "rp = 0.015\r\nrg = 0.03\r\nTin = 35\r\nt_end = 0.0005\r\n");
-    ck_assert_int_eq(gearc("--batch crlf.params", out, sizeof out, err, sizeof err), 0);
+    write_file(
+        "crlf.params",
+        "\xEF\xBB\xBFIm = 0.0012\r\nIp = 0.0012\r\nIg = 0.002\r\nIL = "
+        "0.0016\r\n"
+        "kc = 163.33\r\nqc = 0.06\r\nkmb = 485303730.0\r\nqmb = 9429.55\r\n"
+        "rp = 0.015\r\nrg = 0.03\r\nTin = 35\r\nt_end = 0.0005\r\n");
+    ck_assert_int_eq(
+        gearc("--batch crlf.params", out, sizeof out, err, sizeof err), 0);
     ck_assert_ptr_nonnull(strstr(out, "\n0.0005,"));
 }
 END_TEST

@@ -12,7 +12,10 @@
 
 static gear_params P;
 
-static void setup(void) { gear_params_table1(&P); }
+static void setup(void)
+{
+    gear_params_table1(&P);
+}
 
 /* Equations (1)-(4) written out in absolute coordinates by hand. */
 START_TEST(rhs_matches_hand_calculation)
@@ -22,12 +25,18 @@ START_TEST(rhs_matches_hand_calculation)
     const double tin = 35.0, tout = 4.0;
     const double d = P.rp * th[1] - P.rg * th[2];
     const double dd = P.rp * om[1] - P.rg * om[2];
-    const double a1 = (tin - P.qc * (om[0] - om[1]) - P.kc * (th[0] - th[1])) / P.Im;
-    const double a2 = -(P.kc * (th[1] - th[0]) + P.rp * P.kmb * d +
-                        P.qc * (om[1] - om[0]) + P.rp * P.qmb * dd + P.fc * P.rp) / P.Ip;
-    const double a3 = -(P.kc * (th[2] - th[3]) - P.rg * P.kmb * d +
-                        P.qc * (om[2] - om[3]) - P.rg * P.qmb * dd - P.fc * P.rg) / P.Ig;
-    const double a4 = (-tout - P.qc * (om[3] - om[2]) - P.kc * (th[3] - th[2])) / P.IL;
+    const double a1 =
+        (tin - P.qc * (om[0] - om[1]) - P.kc * (th[0] - th[1])) / P.Im;
+    const double a2 =
+        -(P.kc * (th[1] - th[0]) + P.rp * P.kmb * d + P.qc * (om[1] - om[0]) +
+          P.rp * P.qmb * dd + P.fc * P.rp) /
+        P.Ip;
+    const double a3 =
+        -(P.kc * (th[2] - th[3]) - P.rg * P.kmb * d + P.qc * (om[2] - om[3]) -
+          P.rg * P.qmb * dd - P.fc * P.rg) /
+        P.Ig;
+    const double a4 =
+        (-tout - P.qc * (om[3] - om[2]) - P.kc * (th[3] - th[2])) / P.IL;
     gear_model m;
     gear_real y[GEAR_NX], yd[GEAR_NX];
     ck_assert_int_eq(gear_model_init(&m, &P), GEAR_OK);
@@ -43,10 +52,11 @@ START_TEST(rhs_matches_hand_calculation)
     ck_assert_double_eq_tol(yd[GEAR_X_TH1], om[0], 1e-15);
     ck_assert_double_eq_tol(yd[GEAR_X_W1], a1, 1e-9 * fabs(a1));
     ck_assert_double_eq_tol(yd[GEAR_X_V1], a1 - a2, 1e-9 * fabs(a2));
-    ck_assert_double_eq_tol(yd[GEAR_X_VD], P.rp * a2 - P.rg * a3, 1e-9 * fabs(P.rp * a2));
+    ck_assert_double_eq_tol(yd[GEAR_X_VD], P.rp * a2 - P.rg * a3,
+                            1e-9 * fabs(P.rp * a2));
     ck_assert_double_eq_tol(yd[GEAR_X_V2], a3 - a4, 1e-9 * fabs(a3));
-    ck_assert_double_eq_tol(gear_model_mesh_force(&m, y), P.kmb * d + P.qmb * dd,
-                            1e-6);
+    ck_assert_double_eq_tol(gear_model_mesh_force(&m, y),
+                            P.kmb * d + P.qmb * dd, 1e-6);
 }
 END_TEST
 
@@ -131,7 +141,8 @@ START_TEST(rk4_is_fourth_order)
     /* h |lambda| = 0.074 and 0.037: the asymptotic range. */
     const double e1 = reference_error("seed", 24);
     const double e2 = reference_error("seed", 48);
-    ck_assert_msg(fabs(e1 / e2 - 16.0) <= 2.0, "ratio %g (e %g, %g)", e1 / e2, e1, e2);
+    ck_assert_msg(fabs(e1 / e2 - 16.0) <= 2.0, "ratio %g (e %g, %g)", e1 / e2,
+                  e1, e2);
 }
 END_TEST
 
@@ -141,7 +152,8 @@ START_TEST(rk4_fourth_order_across_corners)
      * boundary, so the splitting at corners must keep 4th order. */
     const double e1 = reference_error("start_reverse", 28);
     const double e2 = reference_error("start_reverse", 56);
-    ck_assert_msg(fabs(e1 / e2 - 16.0) <= 2.0, "ratio %g (e %g, %g)", e1 / e2, e1, e2);
+    ck_assert_msg(fabs(e1 / e2 - 16.0) <= 2.0, "ratio %g (e %g, %g)", e1 / e2,
+                  e1, e2);
 }
 END_TEST
 
@@ -185,7 +197,8 @@ START_TEST(auto_step_shrinks_for_light_damping)
     gear_model_init(&m, &P);
     /* MODEL_NOTES 11: the mesh mode has zeta 0.172. */
     ck_assert_double_eq_tol(m.zeta_fast, 0.172, 0.001);
-    ck_assert_double_eq(gear_auto_step_span(&m, 1e-4, 0.05), gear_auto_step(&m, 1e-4));
+    ck_assert_double_eq(gear_auto_step_span(&m, 1e-4, 0.05),
+                        gear_auto_step(&m, 1e-4));
     /* A lightly damped mesh rings for many periods: a smaller step keeps
      * the accumulated phase error at the same level (N^-1/4). */
     P.qmb = 100.0;
@@ -209,8 +222,8 @@ START_TEST(steady_start_has_no_transient)
     P.fc = 0.0;
     gear_model_init(&m, &P);
     gear_model_set_torques(&m, 35.0, tout);
-    ck_assert_int_eq(gear_state_init(&s, &m, GEAR_START_STEADY, 314.159, 0.0, 0.0),
-                     GEAR_OK);
+    ck_assert_int_eq(
+        gear_state_init(&s, &m, GEAR_START_STEADY, 314.159, 0.0, 0.0), GEAR_OK);
     d0 = s.x[GEAR_X_D];
     ck_assert_double_eq_tol(P.kmb * d0, 35.0 / P.rp, 1e-6); /* 2333 N */
     gear_rk4_init(&rk, &m, &s, 1e-6, 0.0);

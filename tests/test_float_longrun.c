@@ -51,7 +51,8 @@ START_TEST(float_tracks_double_at_3000rpm)
     run(LONGRUN_FLOAT, &flt);
     for (k = 0; k < ROWS; ++k) {
         for (j = 0; j < 4; ++j) {
-            worst_angle = fmax(worst_angle, angle_diff(flt.th[k][j], dbl.th[k][j]));
+            worst_angle =
+                fmax(worst_angle, angle_diff(flt.th[k][j], dbl.th[k][j]));
         }
         worst_d = fmax(worst_d, fabs(flt.d[k] - dbl.d[k]) / fabs(dbl.d[k]));
     }

@@ -19,7 +19,8 @@ int ref_load(ref_table *r, const char *path)
     while (r->n < REF_MAX_ROWS && fgets(line, sizeof line, f) != NULL) {
         double *x = r->x[r->n];
         if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &r->t[r->n],
-                   &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &x[6], &x[7]) == 9) {
+                   &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &x[6],
+                   &x[7]) == 9) {
             ++r->n;
         }
     }

@@ -4,10 +4,10 @@
  * of the seed paper, integrated with a fixed-step classic RK4.
  *
  *   Im th1'' + qc (w1 - w2) + kc (th1 - th2)                        = Tin   (1)
- *   Ip th2'' + kc (th2 - th1) + rp kmb d + qc (w2 - w1) + rp qmb d' + fc rp = 0  (2)
- *   Ig th3'' + kc (th3 - th4) - rg kmb d + qc (w3 - w4) - rg qmb d' - fc rg = 0  (3)
- *   IL th4'' + qc (w4 - w3) + kc (th4 - th3)                        = -Tout (4)
- *   with the mesh deflection d = rp th2 - rg th3 (m).
+ *   Ip th2'' + kc (th2 - th1) + rp kmb d + qc (w2 - w1) + rp qmb d' + fc rp = 0
+ * (2) Ig th3'' + kc (th3 - th4) - rg kmb d + qc (w3 - w4) - rg qmb d' - fc rg =
+ * 0  (3) IL th4'' + qc (w4 - w3) + kc (th4 - th3)                        =
+ * -Tout (4) with the mesh deflection d = rp th2 - rg th3 (m).
  *
  * Everything is SI: kg m^2, N m/rad, N m s/rad, N/m, N s/m, m, N, N m, rad, s.
  *
@@ -98,13 +98,13 @@ typedef enum gear_profile_kind {
  * the first point and the last after the last point. */
 typedef struct gear_profile {
     gear_profile_kind kind;
-    gear_real value;                 /* CONST */
-    const gear_time *t;              /* PWL times, s, n entries */
-    const gear_real *v;              /* PWL values, N m */
-    const gear_real *slope;          /* PWL slopes, N m/s (filled at set-up) */
-    size_t n;                        /* PWL point count, >= 1 */
-    gear_real offset, amp;           /* SINE, N m */
-    gear_real freq_hz, phase_rad;    /* SINE */
+    gear_real value;              /* CONST */
+    const gear_time *t;           /* PWL times, s, n entries */
+    const gear_real *v;           /* PWL values, N m */
+    const gear_real *slope;       /* PWL slopes, N m/s (filled at set-up) */
+    size_t n;                     /* PWL point count, >= 1 */
+    gear_real offset, amp;        /* SINE, N m */
+    gear_real freq_hz, phase_rad; /* SINE */
 } gear_profile;
 
 void gear_profile_const(gear_profile *p, gear_real value);
@@ -122,7 +122,8 @@ int gear_profile_validate(const gear_profile *p);
  * contains t_seg is evaluated (extrapolated) at t, so a step that ends on a
  * corner uses the left piece for its last stage. Pass t_seg = t for the
  * plain value (right-continuous at a step). */
-gear_real gear_profile_eval(const gear_profile *p, gear_time t, gear_time t_seg);
+gear_real gear_profile_eval(const gear_profile *p, gear_time t,
+                            gear_time t_seg);
 
 /* First corner strictly after t (PWL points; +inf encoded as the returned
  * flag 0 when there is none). Returns 1 and sets *t_next when found. */
@@ -160,37 +161,36 @@ enum gear_x_index {
  * delta = d - e + d0, and the total contact force (preload included,
  * MODEL_NOTES 15) is Kahraman & Singh's piecewise-linear clearance of total
  * width b on the line of action:
- *   F = k(phi) g(delta) + q_mb d',  g = delta           delta >= 0  (drive flank)
- *                                     = 0               -b < delta < 0 (dead zone)
- *                                     = delta + b       delta <= -b (back flank)
- * The mesh force of eqs. (2)-(3), and of gear_model_mesh_force(), is F - fc,
- * so that the paper's preload terms stay as printed; with none of the
- * features it is k_mb d + q_mb d' exactly (the same code path, bit for bit).
- * Damping acts on d' (not d' - e'). In the dead zone it is kept by default
- * (Kahraman & Singh's linear viscous damping, the oil film: F = q_mb d');
- * damping_contact_only = 1 removes it there (F = 0, a force jump at each
- * contact change). */
+ *   F = k(phi) g(delta) + q_mb d',  g = delta           delta >= 0  (drive
+ * flank) = 0               -b < delta < 0 (dead zone) = delta + b       delta
+ * <= -b (back flank) The mesh force of eqs. (2)-(3), and of
+ * gear_model_mesh_force(), is F - fc, so that the paper's preload terms stay as
+ * printed; with none of the features it is k_mb d + q_mb d' exactly (the same
+ * code path, bit for bit). Damping acts on d' (not d' - e'). In the dead zone
+ * it is kept by default (Kahraman & Singh's linear viscous damping, the oil
+ * film: F = q_mb d'); damping_contact_only = 1 removes it there (F = 0, a force
+ * jump at each contact change). */
 typedef struct gear_mesh {
-    double backlash_m;        /* b, total clearance, m, >= 0; 0: none */
-    int damping_contact_only; /* 0: q_mb d' also in the dead zone; 1: not */
-    int z_p;                  /* pinion teeth, >= 1, needed by the phase
-                                 features below; 0 when unknown */
-    double contact_ratio;     /* eps in [1, 2); 0 reads as 1 */
+    double backlash_m;         /* b, total clearance, m, >= 0; 0: none */
+    int damping_contact_only;  /* 0: q_mb d' also in the dead zone; 1: not */
+    int z_p;                   /* pinion teeth, >= 1, needed by the phase
+                                  features below; 0 when unknown */
+    double contact_ratio;      /* eps in [1, 2); 0 reads as 1 */
     double k_single, k_double; /* square-wave stiffness: one / two tooth
                                  pairs in contact (two for the first eps - 1
                                  of each mesh period), N/m, > 0; both 0: off */
-    int n_kfourier;           /* Fourier stiffness, harmonics 1..n:
-                                 k = k_mb (1 + sum a_n cos n phi + b_n sin n phi) */
+    int n_kfourier;            /* Fourier stiffness, harmonics 1..n:
+                                  k = k_mb (1 + sum a_n cos n phi + b_n sin n phi) */
     double k_cos[GEAR_MESH_MAX_HARMONICS]; /* a_n, relative to k_mb */
     double k_sin[GEAR_MESH_MAX_HARMONICS]; /* b_n */
-    int n_ste;                /* transmission error, harmonics 1..n of the
-                                 mesh frequency: e = sum c_n cos n phi + s_n sin n phi */
+    int n_ste; /* transmission error, harmonics 1..n of the
+                  mesh frequency: e = sum c_n cos n phi + s_n sin n phi */
     double ste_cos[GEAR_MESH_MAX_HARMONICS]; /* c_n, m */
     double ste_sin[GEAR_MESH_MAX_HARMONICS]; /* s_n, m */
-    int crack_tooth;          /* cracked pinion tooth, 0 .. z_p - 1 */
-    double crack_depth;       /* stiffness lost while that tooth is in
-                                 contact (eps mesh periods per revolution),
-                                 fraction in [0, 1); 0: no crack */
+    int crack_tooth;    /* cracked pinion tooth, 0 .. z_p - 1 */
+    double crack_depth; /* stiffness lost while that tooth is in
+                           contact (eps mesh periods per revolution),
+                           fraction in [0, 1); 0: no crack */
 } gear_mesh;
 
 /* Pieces of the mesh force (bits): where its formula changes. */
@@ -201,48 +201,50 @@ typedef struct gear_mesh {
 
 /* The mesh as step coefficients (all (ro); gear_model_set_mesh). */
 typedef struct gear_mesh_coef {
-    int on;      /* 0: the linear mesh, bit for bit */
-    int events;  /* RK4 splits its steps at located piece changes */
-    int piece;   /* -1: pieces from the state; >= 0: forced (substeps) */
+    int on;     /* 0: the linear mesh, bit for bit */
+    int events; /* RK4 splits its steps at located piece changes */
+    int piece;  /* -1: pieces from the state; >= 0: forced (substeps) */
     int backlash, damp_contact, square, crack, phase, n_kf, n_ste;
     gear_real b, d0, fc, kmb, k0;      /* m, m, N, N/m, N/m (constant k) */
     gear_real k_single, k_double;      /* N/m */
     gear_real zp, inv_zp, zp_over_2pi; /* z_p, 1/z_p, z_p / (2 pi) */
     /* phase quantities in mesh periods (u = z_p theta2 / (2 pi)) */
-    gear_real eps1;                    /* eps - 1: two pairs in contact */
+    gear_real eps1; /* eps - 1: two pairs in contact */
     gear_real crack_tooth, crack_width, crack_keep; /* tooth, eps, 1 - depth */
-    gear_real nudge;                   /* the side of a crossed boundary */
-    gear_real tol;                     /* event location, relative to h */
+    gear_real nudge; /* the side of a crossed boundary */
+    gear_real tol;   /* event location, relative to h */
     gear_real kf_cos[GEAR_MESH_MAX_HARMONICS], kf_sin[GEAR_MESH_MAX_HARMONICS];
-    gear_real ste_cos[GEAR_MESH_MAX_HARMONICS], ste_sin[GEAR_MESH_MAX_HARMONICS];
+    gear_real ste_cos[GEAR_MESH_MAX_HARMONICS],
+        ste_sin[GEAR_MESH_MAX_HARMONICS];
 } gear_mesh_coef;
 
 /* The model: parameters turned into step coefficients, plus its inputs.
  * Initialise with gear_model_init; all fields (ro) except through the
  * setters below. */
 typedef struct gear_model {
-    const gear_params *p;           /* (ro) caller-owned, validated; must
-                                       outlive the model (littlefs-style) */
+    const gear_params *p; /* (ro) caller-owned, validated; must
+                             outlive the model (littlefs-style) */
     /* step coefficients (reciprocals precomputed: no division in a step) */
     gear_real inv_Im, inv_Ip, inv_Ig, inv_IL;
     gear_real kc, qc, kmb, qmb, rp, rg, fc_rp, fc_rg;
     /* inputs */
-    gear_profile tin;               /* motor torque T_in, N m */
-    gear_profile tout;              /* load torque T_out, N m */
+    gear_profile tin;  /* motor torque T_in, N m */
+    gear_profile tout; /* load torque T_out, N m */
     /* stability figures, computed at init from the linear system */
-    double rp_over_rg, inv_rg;      /* (ro) for rebuilding absolute angles */
-    double lambda_max;              /* (ro) spectral radius of A, 1/s */
-    double h_max;                   /* (ro) largest stable RK4 step, s */
-    double zeta_fast;               /* (ro) damping ratio of the fastest
-                                       mode (estimate, capped at 0.5) */
-    double guard_kmb;               /* (ro) mesh stiffness the three
-                                       figures above were computed for */
-    gear_mesh_coef mesh;            /* (ro) gear_model_set_mesh; linear
-                                       after gear_model_init */
+    double rp_over_rg, inv_rg; /* (ro) for rebuilding absolute angles */
+    double lambda_max;         /* (ro) spectral radius of A, 1/s */
+    double h_max;              /* (ro) largest stable RK4 step, s */
+    double zeta_fast;          /* (ro) damping ratio of the fastest
+                                  mode (estimate, capped at 0.5) */
+    double guard_kmb;          /* (ro) mesh stiffness the three
+                                  figures above were computed for */
+    gear_mesh_coef mesh;       /* (ro) gear_model_set_mesh; linear
+                                  after gear_model_init */
 } gear_model;
 
 /* Validate p (kept by pointer), precompute coefficients and the stability
- * limit; both torque profiles start as constant 0. Cost: a few 1e5 double flops (done once). */
+ * limit; both torque profiles start as constant 0. Cost: a few 1e5 double flops
+ * (done once). */
 int gear_model_init(gear_model *self, const gear_params *p);
 
 /* Install the nonlinear mesh (validated, copied; call after
@@ -310,8 +312,8 @@ typedef struct gear_state {
 /* Twists s1, s2 (rad) and mesh deflection d (m) of the steady state under
  * constant torques (uniform acceleration; equilibrium when they balance).
  * GEAR_ERR_NO_STEADY unless kc > 0 and kmb > 0. */
-int gear_steady_deflections(const gear_params *p, double tin_Nm,
-                            double tout_Nm, double *s1, double *d, double *s2);
+int gear_steady_deflections(const gear_params *p, double tin_Nm, double tout_Nm,
+                            double *s1, double *d, double *s2);
 
 /* Initial state: input shaft at theta0 (rad) turning at omega0 (rad/s),
  * other bodies following the kinematic ratio; start selects the twists. */
@@ -332,7 +334,8 @@ int gear_state_finite(const gear_state *self);
 /* ------------------------------------------------------------------- RK4 */
 
 /* Fixed-step classic RK4 over caller-owned state. Time t = t0 + n h from the
- * integer counter n. Profile corners inside a step split it (4th order kept). */
+ * integer counter n. Profile corners inside a step split it (4th order kept).
+ */
 typedef struct gear_rk4 {
     const gear_model *model; /* (ro) not owned */
     gear_state s;            /* the state; read it freely */

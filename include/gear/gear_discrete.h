@@ -76,11 +76,11 @@ typedef enum gear_discrete_kind {
  * R): add the identity for F itself; Fm keeps its small entries exact. */
 typedef struct gear_discrete_matrices {
     gear_discrete_kind kind;
-    double h;                     /* step, s */
-    double Fm[GEAR_NX][GEAR_NX];  /* F - I */
-    double G0[GEAR_NX][GEAR_NU];  /* response to the held input u0 */
-    double G1[GEAR_NX][GEAR_NU];  /* response to the ramp Delta */
-    double G2[GEAR_NX][GEAR_NU];  /* response to the curvature delta2 */
+    double h;                    /* step, s */
+    double Fm[GEAR_NX][GEAR_NX]; /* F - I */
+    double G0[GEAR_NX][GEAR_NU]; /* response to the held input u0 */
+    double G1[GEAR_NX][GEAR_NU]; /* response to the ramp Delta */
+    double G2[GEAR_NX][GEAR_NU]; /* response to the curvature delta2 */
 } gear_discrete_matrices;
 
 /* F, G0, G1, G2 for step h (s, > 0) of the model with parameters p.
@@ -104,11 +104,12 @@ double gear_discrete_spectral_radius(const gear_discrete_matrices *self);
 typedef struct gear_discrete_coef {
     gear_real C[GEAR_NZ][GEAR_NX];
     gear_real Gu[7][GEAR_NX];
-    gear_real k[3];      /* w1 = L/J + k.(v1, vd, v2), th1 = Th/J + k.(s1, d, s2) */
-    gear_real w_q[3];    /* w1 gains of tau0, tauDelta, taudelta2: h/J (1, 1/2, -1/3) */
-    gear_real th_q[3];   /* th1 gains: h^2/J (1/2, 1/6, -1/6) */
-    gear_real rho;       /* rp/rg: tau = Tin - rho Tout */
-    gear_real h_r, h_lo; /* h = h_r + h_lo */
+    gear_real k[3]; /* w1 = L/J + k.(v1, vd, v2), th1 = Th/J + k.(s1, d, s2) */
+    gear_real
+        w_q[3]; /* w1 gains of tau0, tauDelta, taudelta2: h/J (1, 1/2, -1/3) */
+    gear_real th_q[3];      /* th1 gains: h^2/J (1/2, 1/6, -1/6) */
+    gear_real rho;          /* rp/rg: tau = Tin - rho Tout */
+    gear_real h_r, h_lo;    /* h = h_r + h_lo */
     gear_real h_hi, h_tail; /* Dekker split of h_r (for h w1 exactly) */
 } gear_discrete_coef;
 

@@ -17,20 +17,20 @@
  * absolute angles theta1..theta4 (normalised to the largest: magnitude 1
  * and phase 0 there). */
 typedef struct gear_mode {
-    double re, im;            /* 1/s */
-    double f_damped_hz;       /* im / (2 pi) */
-    double f_natural_hz;      /* |lambda| / (2 pi) */
-    double zeta;              /* -re / |lambda| */
-    double shape_mag[4];      /* |theta_i| / max_j |theta_j| */
-    double shape_phase_deg[4];/* phase of theta_i against the largest */
-    double shape_d_m_per_rad; /* |mesh deflection| per rad of the largest */
+    double re, im;             /* 1/s */
+    double f_damped_hz;        /* im / (2 pi) */
+    double f_natural_hz;       /* |lambda| / (2 pi) */
+    double zeta;               /* -re / |lambda| */
+    double shape_mag[4];       /* |theta_i| / max_j |theta_j| */
+    double shape_phase_deg[4]; /* phase of theta_i against the largest */
+    double shape_d_m_per_rad;  /* |mesh deflection| per rad of the largest */
 } gear_mode;
 
 typedef struct gear_modes {
-    int n_modes;              /* oscillatory modes, by f_damped ascending */
+    int n_modes; /* oscillatory modes, by f_damped ascending */
     gear_mode mode[3];
-    int n_real;               /* overdamped (real) eigenvalues */
-    double real_ev[6];        /* 1/s */
+    int n_real;        /* overdamped (real) eigenvalues */
+    double real_ev[6]; /* 1/s */
     /* the rigid-body pair (theta1, w1): the double eigenvalue 0 */
 } gear_modes;
 
@@ -56,16 +56,16 @@ int gear_modes_report(const gear_run *r, const char *rpm, FILE *f);
  * transmission error there is no potential and dE_mesh is the elastic
  * work of the mesh (a quadrature: the residual then does not check it). */
 typedef struct gear_energy {
-    double t_end;              /* s */
-    long steps;                /* RK4 steps (substeps at corners excluded) */
+    double t_end; /* s */
+    long steps;   /* RK4 steps (substeps at corners excluded) */
     double w_tin, w_tout, w_fc;
-    double ke0, ke1;           /* kinetic energy at 0 and T */
+    double ke0, ke1; /* kinetic energy at 0 and T */
     double pe_shafts0, pe_shafts1;
-    double e_mesh0, e_mesh1;   /* see above */
+    double e_mesh0, e_mesh1; /* see above */
     double d_qc1, d_qc2, d_qmb;
-    int mesh_quadrature;       /* 1: dE_mesh is the quadrature */
-    double residual;           /* inputs - (changes + dissipation) */
-    double input_work;         /* |W_Tin| + |W_Tout| + |W_fc| */
+    int mesh_quadrature; /* 1: dE_mesh is the quadrature */
+    double residual;     /* inputs - (changes + dissipation) */
+    double input_work;   /* |W_Tin| + |W_Tout| + |W_fc| */
 } gear_energy;
 
 /* Integrate the run r (its model, initial state, step r->h and end time)

@@ -140,9 +140,9 @@ static double mesh_potential(const aug_ctx *a, const double *Y)
     piece = gear_mesh_piece(m, y);
     k = (double)gear_mesh_stiffness(m, y);
     d0 = (double)m->mesh.d0;
-    g = (piece & GEAR_PIECE_DEAD) ? 0.0
+    g = (piece & GEAR_PIECE_DEAD)   ? 0.0
         : (piece & GEAR_PIECE_BACK) ? d + d0 + (double)m->mesh.b
-                                     : d + d0;
+                                    : d + d0;
     return 0.5 * k * g * g - a->p->fc * d - 0.5 * a->p->kmb * d0 * d0;
 }
 
@@ -213,19 +213,26 @@ int gear_energy_balance(const gear_run *r, gear_energy *e)
 
 void gear_energy_print(const gear_energy *e, FILE *f)
 {
-    fprintf(f, "energy balance over 0..%.6g s (RK4, %ld steps, the integrals "
-               "as extra states):\n", e->t_end, e->steps);
-    fprintf(f, "  work of Tin %.12g J, of Tout %.12g J, of fc %.12g J "
-               "(-fc (d(T) - d(0)))\n", e->w_tin, e->w_tout, e->w_fc);
+    fprintf(f,
+            "energy balance over 0..%.6g s (RK4, %ld steps, the integrals "
+            "as extra states):\n",
+            e->t_end, e->steps);
+    fprintf(f,
+            "  work of Tin %.12g J, of Tout %.12g J, of fc %.12g J "
+            "(-fc (d(T) - d(0)))\n",
+            e->w_tin, e->w_tout, e->w_fc);
     fprintf(f, "  kinetic energy %.12g J (change %.12g J)\n", e->ke1,
             e->ke1 - e->ke0);
-    fprintf(f, "  elastic energy: shafts %.6g J, mesh %.6g J%s (changes %.6g, "
-               "%.6g J)\n",
+    fprintf(f,
+            "  elastic energy: shafts %.6g J, mesh %.6g J%s (changes %.6g, "
+            "%.6g J)\n",
             e->pe_shafts1, e->e_mesh1,
             e->mesh_quadrature ? " (elastic work: time-varying mesh)" : "",
             e->pe_shafts1 - e->pe_shafts0, e->e_mesh1 - e->e_mesh0);
-    fprintf(f, "  dissipated: input shaft qc %.6g J, output shaft qc %.6g J, "
-               "mesh qmb %.6g J\n", e->d_qc1, e->d_qc2, e->d_qmb);
+    fprintf(f,
+            "  dissipated: input shaft qc %.6g J, output shaft qc %.6g J, "
+            "mesh qmb %.6g J\n",
+            e->d_qc1, e->d_qc2, e->d_qmb);
     fprintf(f, "  residual %.3g J = %.3g of the input work\n", e->residual,
             e->input_work > 0.0 ? fabs(e->residual) / e->input_work : 0.0);
 }

@@ -72,9 +72,8 @@ static void mode_shape(const gear_params *p, const double complex *v,
     for (i = 0; i < 4; ++i) {
         const double complex rel = th[i] / th[ib];
         md->shape_mag[i] = cabs(rel);
-        md->shape_phase_deg[i] = md->shape_mag[i] > 1e-12
-                                     ? carg(rel) * 360.0 / TWO_PI
-                                     : 0.0;
+        md->shape_phase_deg[i] =
+            md->shape_mag[i] > 1e-12 ? carg(rel) * 360.0 / TWO_PI : 0.0;
     }
     md->shape_d_m_per_rad = cabs(d / th[ib]);
 }
@@ -113,7 +112,8 @@ int gear_modes_compute(const gear_params *p, gear_modes *out)
             const double complex lambda = wr[j] + (double complex)I * wi[j];
             double complex v[NZ];
             for (i = 0; i < NZ; ++i) {
-                v[i] = vr[j * NZ + i] + (double complex)I * vr[(j + 1) * NZ + i];
+                v[i] =
+                    vr[j * NZ + i] + (double complex)I * vr[(j + 1) * NZ + i];
             }
             md->re = wr[j];
             md->im = wi[j];
@@ -132,8 +132,9 @@ int gear_modes_compute(const gear_params *p, gear_modes *out)
 
 int gear_modes_report(const gear_run *r, const char *rpm, FILE *f)
 {
-    static const char *const body[4] = {"theta1 (motor shaft)", "theta2 (pinion)",
-                                        "theta3 (gear)", "theta4 (load shaft)"};
+    static const char *const body[4] = {"theta1 (motor shaft)",
+                                        "theta2 (pinion)", "theta3 (gear)",
+                                        "theta4 (load shaft)"};
     const gear_params *p = &r->c->p;
     const int zp = r->c->mesh.z_p;
     gear_modes md;
@@ -156,10 +157,13 @@ int gear_modes_report(const gear_run *r, const char *rpm, FILE *f)
                         "liblapack3 (apt-get install liblapack3)\n");
         return 2;
     }
-    fprintf(f, "%s: modes of the linear model (eigenvalues of the 8 x 8 "
-               "system matrix, LAPACK dgeev)%s\n", r->c->path,
+    fprintf(f,
+            "%s: modes of the linear model (eigenvalues of the 8 x 8 "
+            "system matrix, LAPACK dgeev)%s\n",
+            r->c->path,
             r->model.mesh.on ? "; the nonlinear mesh enters with its mean "
-                               "stiffness kmb" : "");
+                               "stiffness kmb"
+                             : "");
     fprintf(f, "  rigid body: the double eigenvalue 0 (theta1, omega1: the "
                "chain turns freely)\n");
     fprintf(f, "  mode  f_damped/Hz     f_natural/Hz    zeta      "
@@ -171,40 +175,49 @@ int gear_modes_report(const gear_run *r, const char *rpm, FILE *f)
     }
     for (i = 0; i < md.n_real; ++i) {
         fprintf(f, "  overdamped: lambda = %.6g 1/s (time constant %.6g s)\n",
-                md.real_ev[i], md.real_ev[i] != 0.0 ? -1.0 / md.real_ev[i] : 0.0);
+                md.real_ev[i],
+                md.real_ev[i] != 0.0 ? -1.0 / md.real_ev[i] : 0.0);
     }
     fprintf(f, "mode shapes (angles relative to the largest: magnitude, phase "
                "in degrees):\n");
     for (i = 0; i < md.n_modes; ++i) {
         fprintf(f, "  mode %d (%.6g Hz):\n", i + 1, md.mode[i].f_damped_hz);
         for (j = 0; j < 4; ++j) {
-            fprintf(f, "    %-21s %9.6f  %8.2f\n", body[j], md.mode[i].shape_mag[j],
-                    md.mode[i].shape_phase_deg[j]);
+            fprintf(f, "    %-21s %9.6f  %8.2f\n", body[j],
+                    md.mode[i].shape_mag[j], md.mode[i].shape_phase_deg[j]);
         }
         fprintf(f, "    mesh deflection       %.6g m per rad of the largest\n",
                 md.mode[i].shape_d_m_per_rad);
     }
     if (zp > 0) {
-        fprintf(f, "gear mesh frequency: z_p = %d teeth, f_mesh = z_p n / 60 "
-                   "(n: input-shaft speed, rpm)\n", zp);
+        fprintf(f,
+                "gear mesh frequency: z_p = %d teeth, f_mesh = z_p n / 60 "
+                "(n: input-shaft speed, rpm)\n",
+                zp);
         if (have_speed) {
-            fprintf(f, "  at %.6g rpm: f_mesh = %.6g Hz (pinion %.6g Hz, gear "
-                       "%.6g Hz)\n", speed_rpm, zp * speed_rpm / 60.0,
-                    speed_rpm / 60.0, speed_rpm / 60.0 * p->rp / p->rg);
+            fprintf(f,
+                    "  at %.6g rpm: f_mesh = %.6g Hz (pinion %.6g Hz, gear "
+                    "%.6g Hz)\n",
+                    speed_rpm, zp * speed_rpm / 60.0, speed_rpm / 60.0,
+                    speed_rpm / 60.0 * p->rp / p->rg);
         }
         for (i = 0; i < md.n_modes; ++i) {
-            fprintf(f, "  f_mesh = mode %d (%.6g Hz) at %.6g rpm (2 f_mesh: "
-                       "%.6g rpm)\n", i + 1, md.mode[i].f_damped_hz,
+            fprintf(f,
+                    "  f_mesh = mode %d (%.6g Hz) at %.6g rpm (2 f_mesh: "
+                    "%.6g rpm)\n",
+                    i + 1, md.mode[i].f_damped_hz,
                     60.0 * md.mode[i].f_damped_hz / zp,
                     30.0 * md.mode[i].f_damped_hz / zp);
         }
     } else {
-        fprintf(f, "gear mesh frequency: give zp (pinion teeth) for "
-                   "f_mesh = z_p n / 60%s\n",
+        fprintf(f,
+                "gear mesh frequency: give zp (pinion teeth) for "
+                "f_mesh = z_p n / 60%s\n",
                 have_speed ? "" : " at a speed (--rpm N or omega0)");
     }
-    fprintf(f, "RK4: fastest |lambda| = %.6g 1/s, stability limit h_max = "
-               "%.6g s; this run's step h = %.6g s (h |lambda_max| = %.4g)\n",
+    fprintf(f,
+            "RK4: fastest |lambda| = %.6g 1/s, stability limit h_max = "
+            "%.6g s; this run's step h = %.6g s (h |lambda_max| = %.4g)\n",
             r->model.lambda_max, r->model.h_max, r->h,
             r->h * r->model.lambda_max);
     return 0;

@@ -155,7 +155,8 @@ void gear_cli_summary_extra(const gear_run *r, const gear_stats *st)
         if (gear_energy_balance(r, &e) == 0) {
             gear_energy_print(&e, stderr);
         } else {
-            fprintf(stderr, "energy balance: the RK4 solution went non-finite\n");
+            fprintf(stderr,
+                    "energy balance: the RK4 solution went non-finite\n");
         }
     }
 #else

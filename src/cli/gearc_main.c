@@ -21,31 +21,45 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-"usage: gearc --batch FILE [options]     simulate, CSV to stdout or -o FILE\n"
-"       gearc --check FILE [options]     validate, print derived figures\n"
-"       gearc --modes FILE [--rpm N]     natural frequencies, damping ratios,\n"
-"                                        mode shapes, mesh frequency at N rpm\n"
-"       gearc --help | --version\n"
-"options:\n"
-"  -o FILE            write the CSV to FILE (temporary file, then rename)\n"
-"  --set KEY=VALUE    override a key of the file (repeatable)\n"
-"  --dt S             RK4 step, s (default: automatic, h |lambda_max| <= %g)\n"
-"  --t-end S          end time, s\n"
-"  --output-dt S      output interval, s (default 1e-4)\n"
-"  --solver NAME      rk4 (default), rk4-stagewise, exact, arkode,\n"
-"                     arkode-implicit, arkode-rk4\n"
-"  --rtol R --atol A  ARKode tolerances (defaults 1e-8 and 1e-12); atol is\n"
-"                     scaled per state: x1 for angles (rad) and rates (rad/s),\n"
-"                     x1e-6 for the mesh deflection (m), x1e-3 for its rate (m/s)\n"
-"  --summary          statistics to stderr (steps, time, eq. 11, settling)\n"
-"parameter file: `key = value` lines, `#` comments, SI units; keys:\n"
-"  Im Ip Ig IL kc qc kmb qmb rp rg [fc] Tin|Tin_profile [Tout|Tout_profile]\n"
-"  t_end [dt output_dt omega0 theta0 start=rest|steady solver rtol atol]\n"
-"  profiles: pwl t0 v0 t1 v1 ... | sine OFFSET AMP FREQ_HZ [PHASE_RAD] |\n"
-"            file PATH.csv | const V\n"
-"exit status: 0 ok, 2 bad usage or input, 1 runtime failure\n",
-            GEAR_AUTO_H_LAMBDA);
+    fprintf(
+        f,
+        "usage: gearc --batch FILE [options]     simulate, CSV to stdout or -o "
+        "FILE\n"
+        "       gearc --check FILE [options]     validate, print derived "
+        "figures\n"
+        "       gearc --modes FILE [--rpm N]     natural frequencies, damping "
+        "ratios,\n"
+        "                                        mode shapes, mesh frequency "
+        "at N rpm\n"
+        "       gearc --help | --version\n"
+        "options:\n"
+        "  -o FILE            write the CSV to FILE (temporary file, then "
+        "rename)\n"
+        "  --set KEY=VALUE    override a key of the file (repeatable)\n"
+        "  --dt S             RK4 step, s (default: automatic, h |lambda_max| "
+        "<= %g)\n"
+        "  --t-end S          end time, s\n"
+        "  --output-dt S      output interval, s (default 1e-4)\n"
+        "  --solver NAME      rk4 (default), rk4-stagewise, exact, arkode,\n"
+        "                     arkode-implicit, arkode-rk4\n"
+        "  --rtol R --atol A  ARKode tolerances (defaults 1e-8 and 1e-12); "
+        "atol is\n"
+        "                     scaled per state: x1 for angles (rad) and rates "
+        "(rad/s),\n"
+        "                     x1e-6 for the mesh deflection (m), x1e-3 for its "
+        "rate (m/s)\n"
+        "  --summary          statistics to stderr (steps, time, eq. 11, "
+        "settling)\n"
+        "parameter file: `key = value` lines, `#` comments, SI units; keys:\n"
+        "  Im Ip Ig IL kc qc kmb qmb rp rg [fc] Tin|Tin_profile "
+        "[Tout|Tout_profile]\n"
+        "  t_end [dt output_dt omega0 theta0 start=rest|steady solver rtol "
+        "atol]\n"
+        "  profiles: pwl t0 v0 t1 v1 ... | sine OFFSET AMP FREQ_HZ [PHASE_RAD] "
+        "|\n"
+        "            file PATH.csv | const V\n"
+        "exit status: 0 ok, 2 bad usage or input, 1 runtime failure\n",
+        GEAR_AUTO_H_LAMBDA);
 }
 
 /* ---------------------------------------------------------- CSV output */
@@ -133,12 +147,18 @@ static int need_value(int argc, char **argv, int i)
 /* Options that are `--set` in disguise. */
 static const char *alias_key(const char *opt)
 {
-    if (strcmp(opt, "--dt") == 0) return "dt";
-    if (strcmp(opt, "--t-end") == 0) return "t_end";
-    if (strcmp(opt, "--output-dt") == 0) return "output_dt";
-    if (strcmp(opt, "--solver") == 0) return "solver";
-    if (strcmp(opt, "--rtol") == 0) return "rtol";
-    if (strcmp(opt, "--atol") == 0) return "atol";
+    if (strcmp(opt, "--dt") == 0)
+        return "dt";
+    if (strcmp(opt, "--t-end") == 0)
+        return "t_end";
+    if (strcmp(opt, "--output-dt") == 0)
+        return "output_dt";
+    if (strcmp(opt, "--solver") == 0)
+        return "solver";
+    if (strcmp(opt, "--rtol") == 0)
+        return "rtol";
+    if (strcmp(opt, "--atol") == 0)
+        return "atol";
     return NULL;
 }
 
@@ -180,7 +200,8 @@ static int parse_args(int argc, char **argv, gear_cli *o)
             }
             o->file = argv[++i];
         } else if (gear_cli_extra_option(argc, argv, &i, o) != 0) {
-            fprintf(stderr, "gearc: unknown option '%s' (see gearc --help)\n", a);
+            fprintf(stderr, "gearc: unknown option '%s' (see gearc --help)\n",
+                    a);
             return -1;
         }
     }
@@ -214,8 +235,7 @@ static void print_summary(const gear_run *r, const csv_sink *cs,
     fprintf(stderr,
             "final t = %.6g s: theta2/theta3 = %.9g, omega2/omega3 = %.9g, "
             "rg/rp = %.9g (eq. 11)\n",
-            l->t, l->theta[1] / l->theta[2],
-            l->omega[1] / l->omega[2], ratio);
+            l->t, l->theta[1] / l->theta[2], l->omega[1] / l->omega[2], ratio);
     if (cs->peak_rate > 0.0) {
         fprintf(stderr,
                 "mesh vibration settled (|d'| within 2%% of its peak) after "
@@ -233,7 +253,8 @@ static void print_summary(const gear_run *r, const csv_sink *cs,
                     "shaft modes still ringing at t = %.6g s (mesh deflection "
                     "%.3g of its peak distance from the steady state)\n",
                     l->t,
-                    fabs(l->mesh_deflection_m - cs->last_steady_d) / cs->peak_dev);
+                    fabs(l->mesh_deflection_m - cs->last_steady_d) /
+                        cs->peak_dev);
         }
     }
     gear_cli_summary_extra(r, st);
@@ -287,8 +308,8 @@ static int run_batch(const gear_cli *o, gear_run *r)
     if (o->out_path != NULL) {
         f = open_output(o->out_path, tmp, sizeof tmp);
         if (f == NULL) {
-            fprintf(stderr, "gearc: %s: cannot create output: %s\n", o->out_path,
-                    strerror(errno));
+            fprintf(stderr, "gearc: %s: cannot create output: %s\n",
+                    o->out_path, strerror(errno));
             return EXIT_RUNTIME;
         }
     }
@@ -321,9 +342,9 @@ static int run_batch(const gear_cli *o, gear_run *r)
 
 static int run_check(const gear_run *r)
 {
-    static const char *const keys[] = {"Im", "Ip", "Ig", "IL", "kc", "qc",
+    static const char *const keys[] = {"Im",  "Ip",  "Ig", "IL", "kc", "qc",
                                        "kmb", "qmb", "rp", "rg", "fc"};
-    const double vals[] = {r->c->p.Im, r->c->p.Ip, r->c->p.Ig, r->c->p.IL,
+    const double vals[] = {r->c->p.Im, r->c->p.Ip, r->c->p.Ig,  r->c->p.IL,
                            r->c->p.kc, r->c->p.qc, r->c->p.kmb, r->c->p.qmb,
                            r->c->p.rp, r->c->p.rg, r->c->p.fc};
     char at[300];
@@ -340,21 +361,25 @@ static int run_check(const gear_run *r)
            r->c->t_end, r->c->output_dt,
            gear_case_origin(r->c, "output_dt", at, sizeof at),
            (unsigned long long)r->n_rows);
-    printf("  start = %s, omega0 = %.17g rad/s, theta0 = %.17g rad, solver = %s\n",
-           r->c->start == GEAR_START_STEADY ? "steady" : "rest", r->c->omega0,
-           r->c->theta0, r->c->solver);
+    printf(
+        "  start = %s, omega0 = %.17g rad/s, theta0 = %.17g rad, solver = %s\n",
+        r->c->start == GEAR_START_STEADY ? "steady" : "rest", r->c->omega0,
+        r->c->theta0, r->c->solver);
     printf("derived:\n");
-    printf("  J_eq = %.6g kg m^2, rigid-body acceleration at t = 0: %.6g rad/s^2\n",
+    printf("  J_eq = %.6g kg m^2, rigid-body acceleration at t = 0: %.6g "
+           "rad/s^2\n",
            r->c->p.Im + r->c->p.Ip +
                (r->c->p.Ig + r->c->p.IL) * pow(r->c->p.rp / r->c->p.rg, 2.0),
-           gear_rigid_accel(&r->c->p, r->model.tin.kind == GEAR_PROFILE_CONST
-                                           ? (double)r->model.tin.value
-                                           : (double)gear_profile_eval(
-                                                 &r->model.tin, 0.0, 0.0),
-                            (double)gear_profile_eval(&r->model.tout, 0.0, 0.0)));
+           gear_rigid_accel(
+               &r->c->p,
+               r->model.tin.kind == GEAR_PROFILE_CONST
+                   ? (double)r->model.tin.value
+                   : (double)gear_profile_eval(&r->model.tin, 0.0, 0.0),
+               (double)gear_profile_eval(&r->model.tout, 0.0, 0.0)));
     printf("  fastest mode |lambda_max| = %.6g 1/s (%.6g Hz)\n",
            r->model.lambda_max, r->model.lambda_max / (2.0 * 3.14159265358979));
-    printf("  fastest mode damping ratio (estimate) = %.4g\n", r->model.zeta_fast);
+    printf("  fastest mode damping ratio (estimate) = %.4g\n",
+           r->model.zeta_fast);
     printf("  RK4 stability limit h_max = %.6g s\n", r->model.h_max);
     printf("  step h = %.6g s (%s), %llu per output, h |lambda_max| = %.4g\n",
            r->h, r->c->dt > 0.0 ? "given" : "automatic",

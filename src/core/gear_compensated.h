@@ -11,12 +11,12 @@
 
 #if GEAR_REAL_IS_FLOAT
 #define GEAR_FABS(x) fabsf(x)
-#define GEAR_SPLITTER GEAR_R(4097.0)       /* 2^12 + 1 */
+#define GEAR_SPLITTER GEAR_R(4097.0) /* 2^12 + 1 */
 #define GEAR_TWO_PI_HI GEAR_R(6.28318548203)
 #define GEAR_TWO_PI_LO GEAR_R(-1.74845553e-07)
 #else
 #define GEAR_FABS(x) fabs(x)
-#define GEAR_SPLITTER GEAR_R(134217729.0)  /* 2^27 + 1 */
+#define GEAR_SPLITTER GEAR_R(134217729.0) /* 2^27 + 1 */
 #define GEAR_TWO_PI_HI GEAR_R(6.283185307179586)
 #define GEAR_TWO_PI_LO GEAR_R(2.4492935982947064e-16)
 #endif

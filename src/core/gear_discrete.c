@@ -34,7 +34,13 @@ static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
 /* Row order of the step coefficients (gear_discrete_coef): pairs that sit
  * side by side in the state, then the two rigid-body rows. */
 enum {
-    Q_S1 = 0, Q_D = 1, Q_V1 = 2, Q_VD = 3, Q_S2 = 4, Q_V2 = 5, Q_TH1 = 6,
+    Q_S1 = 0,
+    Q_D = 1,
+    Q_V1 = 2,
+    Q_VD = 3,
+    Q_S2 = 4,
+    Q_V2 = 5,
+    Q_TH1 = 6,
     Q_W1 = 7
 };
 static const int RO[GEAR_NX] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_V1,  GEAR_X_VD,
@@ -304,8 +310,7 @@ double gear_discrete_spectral_radius(const gear_discrete_matrices *self)
     int i, j;
     for (i = 0; i < GEAR_NZ; ++i) {
         for (j = 0; j < GEAR_NZ; ++j) {
-            Fz[i * GEAR_NZ + j] =
-                self->Fm[ZI[i]][ZI[j]] + (i == j ? 1.0 : 0.0);
+            Fz[i * GEAR_NZ + j] = self->Fm[ZI[i]][ZI[j]] + (i == j ? 1.0 : 0.0);
         }
     }
     return gear_spectral_radius(Fz, GEAR_NZ);
@@ -344,7 +349,8 @@ int gear_discrete_coef_init(gear_discrete_coef *self, const gear_params *p,
     }
     for (j = 0; j < 7; ++j) {
         /* input term j: (matrix, column) */
-        const double(*G)[GEAR_NU] = j < 3 ? mats->G0 : (j < 5 ? mats->G1 : mats->G2);
+        const double(*G)[GEAR_NU] =
+            j < 3 ? mats->G0 : (j < 5 ? mats->G1 : mats->G2);
         const int col = j < 3 ? j : (j - 3) % 2;
         for (i = 0; i < GEAR_NZ; ++i) {
             self->Gu[j][i] = (gear_real)G[RO[i]][col];
@@ -382,8 +388,9 @@ static inline void advance(gear_state *s, const gear_discrete_coef *c,
     gear_real dx[GEAR_NX], p, e, inc_th, inc_w;
     int r;
     for (r = 0; r < PRODUCT_ROWS; ++r) {
-        dx[r] = ((u[r] + c->C[0][r] * z0) + (c->C[1][r] * z1 + c->C[2][r] * z2)) +
-                ((c->C[3][r] * z3 + c->C[4][r] * z4) + c->C[5][r] * z5);
+        dx[r] =
+            ((u[r] + c->C[0][r] * z0) + (c->C[1][r] * z1 + c->C[2][r] * z2)) +
+            ((c->C[3][r] * z3 + c->C[4][r] * z4) + c->C[5][r] * z5);
     }
     if (PRODUCT_ROWS < GEAR_NX) {
         /* the two rigid-body rows, with their zeros left out */
@@ -549,7 +556,8 @@ void gear_discrete_step(gear_discrete *self)
 {
     const gear_model *m = self->model;
     gear_time t, t_end;
-    if (m->tin.kind == GEAR_PROFILE_CONST && m->tout.kind == GEAR_PROFILE_CONST) {
+    if (m->tin.kind == GEAR_PROFILE_CONST &&
+        m->tout.kind == GEAR_PROFILE_CONST) {
         held_terms(self, m->tin.value, m->tout.value);
         advance(&self->s, &self->c, self->held_u);
         ++self->n;

@@ -218,16 +218,16 @@ double gear_auto_step(const gear_model *m, double output_dt)
     return gear_auto_step_span(m, output_dt, HUGE_VAL);
 }
 
-double gear_auto_step_span(const gear_model *m, double output_dt,
-                           double t_span)
+double gear_auto_step_span(const gear_model *m, double output_dt, double t_span)
 {
     /* RK4's error in the fastest mode grows with the number of periods it
      * rings: N = min(1/zeta, |lambda| t_span). Past GEAR_AUTO_RING_REF
      * periods, shrink h |lambda| as N^(-1/4) to keep the error level. */
     const double ring = fmin(1.0 / m->zeta_fast, m->lambda_max * t_span);
     const double target =
-        GEAR_AUTO_H_LAMBDA *
-        (ring > GEAR_AUTO_RING_REF ? pow(GEAR_AUTO_RING_REF / ring, 0.25) : 1.0);
+        GEAR_AUTO_H_LAMBDA * (ring > GEAR_AUTO_RING_REF
+                                  ? pow(GEAR_AUTO_RING_REF / ring, 0.25)
+                                  : 1.0);
     double n = ceil(output_dt * m->lambda_max / target);
     if (!(n >= 1.0)) {
         n = 1.0;

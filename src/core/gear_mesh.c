@@ -121,8 +121,9 @@ static void mesh_eval_state(const gear_mesh_coef *c, const gear_real *y,
     }
     ev->x = y[GEAR_X_D] - e;
     ev->delta = ev->x + c->d0;
-    ev->piece = forced >= 0 ? forced
-                            : (phase_bits(c, ev->u) | contact_bits(c, ev->delta));
+    ev->piece = forced >= 0
+                    ? forced
+                    : (phase_bits(c, ev->u) | contact_bits(c, ev->delta));
     if (c->square) {
         k = (ev->piece & GEAR_PIECE_DOUBLE) ? c->k_double : c->k_single;
     } else {
@@ -193,7 +194,10 @@ static int finite_mesh(const gear_mesh *g)
     return 1;
 }
 
-static int is_zero(double v) { return !(v < 0.0) && !(v > 0.0); }
+static int is_zero(double v)
+{
+    return !(v < 0.0) && !(v > 0.0);
+}
 
 /* Harmonics up to the last non-zero pair (0 when all vanish). */
 static int used_harmonics(const double *a, const double *b, int n)
@@ -223,8 +227,8 @@ int gear_model_set_mesh(gear_model *self, const gear_mesh *g)
         g->n_ste < 0 || g->n_ste > GEAR_MESH_MAX_HARMONICS ||
         g->contact_ratio < 0.0 || eps < 1.0 || !(eps < 2.0) ||
         g->k_single < 0.0 || g->k_double < 0.0 ||
-        ((g->k_single > 0.0) != (g->k_double > 0.0)) ||
-        g->crack_depth < 0.0 || !(g->crack_depth < 1.0) ||
+        ((g->k_single > 0.0) != (g->k_double > 0.0)) || g->crack_depth < 0.0 ||
+        !(g->crack_depth < 1.0) ||
         (g->damping_contact_only != 0 && g->damping_contact_only != 1)) {
         return GEAR_ERR_RANGE;
     }
@@ -507,7 +511,8 @@ static void segment(const gear_model *m, gear_model *mf, int *have_mf,
         end = *s;
         advance_frozen(mf, piece, &end, t, H);
         for (comp = 0; comp < 2; ++comp) {
-            if ((comp == 0 && !r.phase_events) || (comp == 1 && !r.contact_events)) {
+            if ((comp == 0 && !r.phase_events) ||
+                (comp == 1 && !r.contact_events)) {
                 continue;
             }
             g0 = boundary_g(&mf->mesh, &r, s, comp);
@@ -516,7 +521,8 @@ static void segment(const gear_model *m, gear_model *mf, int *have_mf,
                 continue;
             }
             {
-                const gear_real tc = locate(mf, &r, s, t, H, comp, g0, g1, &end, &at);
+                const gear_real tc =
+                    locate(mf, &r, s, t, H, comp, g0, g1, &end, &at);
                 if (tc < tau || best < 0) {
                     tau = tc;
                     best = comp;
@@ -545,7 +551,8 @@ static void segment(const gear_model *m, gear_model *mf, int *have_mf,
             *s = end; /* the crossing is the step's end */
             return;
         }
-        piece = piece_after(&mf->mesh, &r, &best_at, best, &anchor_u, &anchored);
+        piece =
+            piece_after(&mf->mesh, &r, &best_at, best, &anchor_u, &anchored);
         *s = best_at;
         t += (gear_time)tau;
         H -= tau;

@@ -85,18 +85,18 @@ gear_real gear_model_mesh_force(const gear_model *self, const gear_real *y)
     return mesh_force(self, y);
 }
 
-void gear_model_deriv(const gear_model *m, const gear_real *y,
-                      gear_real tin_Nm, gear_real tout_Nm, gear_real *ydot)
+void gear_model_deriv(const gear_model *m, const gear_real *y, gear_real tin_Nm,
+                      gear_real tout_Nm, gear_real *ydot)
 {
     /* Shaft torques (N m) and mesh force (N), then eqs. (1)-(4) solved for
      * the four angular accelerations (rad/s^2). */
     const gear_real t1 = m->kc * y[GEAR_X_S1] + m->qc * y[GEAR_X_V1];
     const gear_real t2 = m->kc * y[GEAR_X_S2] + m->qc * y[GEAR_X_V2];
     const gear_real fm = mesh_force(m, y);
-    const gear_real a1 = (tin_Nm - t1) * m->inv_Im;                  /* (1) */
-    const gear_real a2 = (t1 - m->rp * fm - m->fc_rp) * m->inv_Ip;   /* (2) */
-    const gear_real a3 = (m->rg * fm + m->fc_rg - t2) * m->inv_Ig;   /* (3) */
-    const gear_real a4 = (t2 - tout_Nm) * m->inv_IL;                 /* (4) */
+    const gear_real a1 = (tin_Nm - t1) * m->inv_Im;                /* (1) */
+    const gear_real a2 = (t1 - m->rp * fm - m->fc_rp) * m->inv_Ip; /* (2) */
+    const gear_real a3 = (m->rg * fm + m->fc_rg - t2) * m->inv_Ig; /* (3) */
+    const gear_real a4 = (t2 - tout_Nm) * m->inv_IL;               /* (4) */
     ydot[GEAR_X_TH1] = y[GEAR_X_W1];
     ydot[GEAR_X_S1] = y[GEAR_X_V1];
     ydot[GEAR_X_D] = y[GEAR_X_VD];

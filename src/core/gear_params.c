@@ -10,17 +10,17 @@ void gear_params_table1(gear_params *p)
     p->Ig = 0.0020;
     p->IL = 0.0016;
     p->kc = 163.33;
-    p->qc = 0.06;      /* Table 1 (the text's 0.006 is a typo: MODEL_NOTES 3) */
+    p->qc = 0.06; /* Table 1 (the text's 0.006 is a typo: MODEL_NOTES 3) */
     p->kmb = 485303730.0;
     p->qmb = 9429.55;
     p->rp = 0.015;
     p->rg = 0.03;
-    p->fc = 2333.33;   /* T_in / r_p */
+    p->fc = 2333.33; /* T_in / r_p */
 }
 
 static int all_finite(const gear_params *p)
 {
-    const double v[] = {p->Im, p->Ip, p->Ig, p->IL, p->kc, p->qc,
+    const double v[] = {p->Im,  p->Ip,  p->Ig, p->IL, p->kc, p->qc,
                         p->kmb, p->qmb, p->rp, p->rg, p->fc};
     size_t i;
     for (i = 0; i < sizeof v / sizeof v[0]; ++i) {

@@ -78,16 +78,14 @@ int gear_profile_validate(const gear_profile *p)
     switch (p->kind) {
     case GEAR_PROFILE_CONST:
         return isfinite(p->value) ? GEAR_OK : GEAR_ERR_NONFINITE;
-    case GEAR_PROFILE_PWL:
-        return validate_pwl(p);
+    case GEAR_PROFILE_PWL: return validate_pwl(p);
     case GEAR_PROFILE_SINE:
         if (!isfinite(p->offset) || !isfinite(p->amp) ||
             !isfinite(p->freq_hz) || !isfinite(p->phase_rad)) {
             return GEAR_ERR_NONFINITE;
         }
         return p->freq_hz >= GEAR_R(0.0) ? GEAR_OK : GEAR_ERR_PROFILE;
-    default:
-        return GEAR_ERR_PROFILE;
+    default: return GEAR_ERR_PROFILE;
     }
 }
 
@@ -119,16 +117,14 @@ static gear_real eval_pwl(const gear_profile *p, gear_time t, gear_time t_seg)
 gear_real gear_profile_eval(const gear_profile *p, gear_time t, gear_time t_seg)
 {
     switch (p->kind) {
-    case GEAR_PROFILE_PWL:
-        return eval_pwl(p, t, t_seg);
+    case GEAR_PROFILE_PWL: return eval_pwl(p, t, t_seg);
     case GEAR_PROFILE_SINE: {
-        const double arg = GEAR_TWO_PI * (double)p->freq_hz * (double)t +
-                           (double)p->phase_rad;
+        const double arg =
+            GEAR_TWO_PI * (double)p->freq_hz * (double)t + (double)p->phase_rad;
         return p->offset + p->amp * (gear_real)sin(arg);
     }
     case GEAR_PROFILE_CONST:
-    default:
-        return p->value;
+    default: return p->value;
     }
 }
 

@@ -21,7 +21,7 @@ static void stage_point(const gear_real *x, const gear_real *k, gear_real c,
 }
 
 /* The RK4 weights: (k1 + 2 k2 + 2 k3 + k4) / 6 of component i. */
-#define GEAR_RK4_AVG(i) \
+#define GEAR_RK4_AVG(i)                                                        \
     (SIXTH * (k1[i] + GEAR_R(2.0) * (k2[i] + k3[i]) + k4[i]))
 
 /* Torques at the start, middle and end of a step (N m); pieces of the
@@ -30,7 +30,8 @@ static void step_torques(const gear_model *m, gear_time t, gear_real h,
                          gear_real tin[3], gear_real tout[3])
 {
     const gear_time t_mid = t + (gear_time)(GEAR_R(0.5) * h);
-    if (m->tin.kind == GEAR_PROFILE_CONST && m->tout.kind == GEAR_PROFILE_CONST) {
+    if (m->tin.kind == GEAR_PROFILE_CONST &&
+        m->tout.kind == GEAR_PROFILE_CONST) {
         tin[0] = tin[1] = tin[2] = m->tin.value;
         tout[0] = tout[1] = tout[2] = m->tout.value;
         return;
@@ -67,8 +68,9 @@ void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
      * the stage rates of theta1 are w1 plus the RK4 stage increments. */
     gear_two_prod(h, w1, &p, &e);
     gear_add_angle(s, p,
-              e + h * s->w1_lo + h_lo * w1 +
-                  h * h * SIXTH * (k1[GEAR_X_W1] + k2[GEAR_X_W1] + k3[GEAR_X_W1]));
+                   e + h * s->w1_lo + h_lo * w1 +
+                       h * h * SIXTH *
+                           (k1[GEAR_X_W1] + k2[GEAR_X_W1] + k3[GEAR_X_W1]));
     gear_add_rate(s, h * GEAR_RK4_AVG(GEAR_X_W1));
 }
 

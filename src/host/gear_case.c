@@ -22,9 +22,9 @@
 #define MAX_ROWS 100000000.0
 
 const char *const gear_case_keys[] = {
-    "Im", "Ip", "Ig", "IL", "kc", "qc", "kmb", "qmb", "rp", "rg", "fc",
-    "Tin", "Tout", "Tin_profile", "Tout_profile", "t_end", "dt", "output_dt",
-    "omega0", "theta0", "start", "solver", "rtol", "atol",
+    "Im", "Ip", "Ig", "IL", "kc", "qc", "kmb", "qmb", "rp", "rg", "fc", "Tin",
+    "Tout", "Tin_profile", "Tout_profile", "t_end", "dt", "output_dt", "omega0",
+    "theta0", "start", "solver", "rtol", "atol",
     /* geometry and material: derived parameters, eqs. (5)-(10) */
     "rho", "E", "nu", "G", "r_shaft", "L_shaft", "face_width", "kp", "kg",
     "qmb_factor",
@@ -47,10 +47,11 @@ static int fail(char *msg, const gear_origin *at, const char *key,
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
     if (key != NULL) {
-        snprintf(msg, GEAR_CASE_MSG, "%.255s:%d: key '%.63s': %.383s", at->file, at->line,
-                 key, what);
+        snprintf(msg, GEAR_CASE_MSG, "%.255s:%d: key '%.63s': %.383s", at->file,
+                 at->line, key, what);
     } else {
-        snprintf(msg, GEAR_CASE_MSG, "%.255s:%d: %.383s", at->file, at->line, what);
+        snprintf(msg, GEAR_CASE_MSG, "%.255s:%d: %.383s", at->file, at->line,
+                 what);
     }
     return -1;
 }
@@ -87,10 +88,12 @@ static size_t edit_distance(const char *a, const char *b)
     for (i = 1; i <= la; ++i) {
         cur[0] = i;
         for (j = 1; j <= lb; ++j) {
-            const size_t sub = prev[j - 1] +
-                (tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]));
+            const size_t sub =
+                prev[j - 1] + (tolower((unsigned char)a[i - 1]) !=
+                               tolower((unsigned char)b[j - 1]));
             const size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
-            cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+            cur[j] =
+                sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
         }
         memcpy(prev, cur, sizeof(size_t) * (lb + 1));
     }
@@ -387,7 +390,8 @@ static int parse_number(const char *s, double *out, const char **why)
         *why = "NaN and inf are not allowed";
         return -1;
     }
-    if (!(isdigit((unsigned char)*p) || (*p == '.' && isdigit((unsigned char)p[1])))) {
+    if (!(isdigit((unsigned char)*p) ||
+          (*p == '.' && isdigit((unsigned char)p[1])))) {
         *why = "not a number";
         return -1;
     }
@@ -686,7 +690,8 @@ static int profile_file(gear_torque *q, const token_list *tl,
         return fail(msg, &e->at, e->key, "out of memory");
     }
     gear_profile_pwl(&q->prof, q->t, q->v, q->slope, q->n);
-    snprintf(q->desc, sizeof q->desc, "file %.80s (%zu rows)", tl->tok[1], q->n);
+    snprintf(q->desc, sizeof q->desc, "file %.80s (%zu rows)", tl->tok[1],
+             q->n);
     return 0;
 }
 
@@ -820,7 +825,7 @@ static int read_numbers(gear_case *c, int n_lines, char *msg)
     for (i = 0; i < sizeof num_keys / sizeof num_keys[0]; ++i) {
         const num_key *k = &num_keys[i];
         const gear_entry *e = find_entry(c, k->key);
-        double v;
+        double v = 0.0;
         if (e == NULL) {
             if (k->required == DERIVABLE && derivable(c, k->key) != NULL) {
                 gear_origin at;
@@ -837,12 +842,12 @@ static int read_numbers(gear_case *c, int n_lines, char *msg)
             return -1;
         }
         if (k->range == POSITIVE && !(v > 0.0)) {
-            return fail(msg, &e->at, e->key, "out of range: must be > 0, got %.17g",
-                        v);
+            return fail(msg, &e->at, e->key,
+                        "out of range: must be > 0, got %.17g", v);
         }
         if (k->range == NONNEG && v < 0.0) {
-            return fail(msg, &e->at, e->key, "out of range: must be >= 0, got %.17g",
-                        v);
+            return fail(msg, &e->at, e->key,
+                        "out of range: must be >= 0, got %.17g", v);
         }
         *(double *)(void *)((char *)c + k->offset) = v;
     }
@@ -857,8 +862,8 @@ static int read_torque(gear_case *c, gear_torque *q, const char *key,
     double v = 0.0;
     if (e != NULL && ep != NULL) {
         const gear_entry *later = e->at.line > ep->at.line ? e : ep;
-        return fail(msg, &later->at, later->key, "give either %s or %s, not both",
-                    key, pkey);
+        return fail(msg, &later->at, later->key,
+                    "give either %s or %s, not both", key, pkey);
     }
     if (ep != NULL) {
         return parse_profile(q, ep, c->path, msg);
@@ -900,10 +905,11 @@ static int read_words(gear_case *c, char *msg)
                 return 0;
             }
         }
-        return fail(msg, &e->at, e->key,
-                    "unknown solver '%.40s' (rk4, rk4-stagewise, exact, arkode, "
-                    "arkode-implicit, arkode-rk4)",
-                    e->value);
+        return fail(
+            msg, &e->at, e->key,
+            "unknown solver '%.40s' (rk4, rk4-stagewise, exact, arkode, "
+            "arkode-implicit, arkode-rk4)",
+            e->value);
     }
     return 0;
 }
@@ -959,10 +965,13 @@ static int derive(gear_case *c, char *msg)
         note(c, "kc", "eq. 6: pi G r_shaft^4 / (2 L_shaft)");
     }
     if (!has(c, "kmb") && has(c, "kmb_single") && has(c, "kmb_double")) {
-        const double eps = c->mesh.contact_ratio > 0.0 ? c->mesh.contact_ratio : 1.0;
-        p->kmb = (eps - 1.0) * c->mesh.k_double + (2.0 - eps) * c->mesh.k_single;
-        note(c, "kmb", "mean of the square wave: (eps - 1) kmb_double + "
-                       "(2 - eps) kmb_single");
+        const double eps =
+            c->mesh.contact_ratio > 0.0 ? c->mesh.contact_ratio : 1.0;
+        p->kmb =
+            (eps - 1.0) * c->mesh.k_double + (2.0 - eps) * c->mesh.k_single;
+        note(c, "kmb",
+             "mean of the square wave: (eps - 1) kmb_double + "
+             "(2 - eps) kmb_single");
     }
     if (!has(c, "kmb") && !(has(c, "kmb_single") && has(c, "kmb_double"))) {
         /* eq. 8 alone, or eq. 9: every stiffness given, in series */
@@ -975,11 +984,13 @@ static int derive(gear_case *c, char *msg)
         }
         if (has(c, "kp")) {
             k[n++] = g->kp;
-            strcat(how, n > 1 ? ", kp" : "kp");
+            snprintf(how + strlen(how), sizeof how - strlen(how), "%s",
+                     n > 1 ? ", kp" : "kp");
         }
         if (has(c, "kg")) {
             k[n++] = g->kg;
-            strcat(how, n > 1 ? ", kg" : "kg");
+            snprintf(how + strlen(how), sizeof how - strlen(how), "%s",
+                     n > 1 ? ", kg" : "kg");
         }
         p->kmb = gear_derive_series(k, n);
         if (n == 1 && !has(c, "kp") && !has(c, "kg")) {
@@ -1032,7 +1043,8 @@ static int entry_pairs(const gear_case *c, const char *key, double *cs,
         tokens_free(&tl);
         return fail(msg, &e->at, e->key, "out of memory");
     }
-    if (tl.n == 0 || tl.n % 2 != 0 || tl.n > 2 * GEAR_MESH_MAX_HARMONICS) {
+    if (tl.n == 0 || tl.n % 2 != 0 ||
+        tl.n > (size_t)2 * GEAR_MESH_MAX_HARMONICS) {
         const size_t got = tl.n;
         tokens_free(&tl);
         return fail(msg, &e->at, e->key,
@@ -1061,8 +1073,8 @@ static int read_mesh(gear_case *c, char *msg)
     const gear_entry *e;
     double sum = 0.0;
     int i;
-    static const char *const phase_keys[] = {"kmb_single", "kmb_fourier",
-                                             "ste", "crack_depth", NULL};
+    static const char *const phase_keys[] = {"kmb_single", "kmb_fourier", "ste",
+                                             "crack_depth", NULL};
     if (entry_int(c, "zp", 1, 100000, &g->z_p, msg) != 0 ||
         entry_pairs(c, "kmb_fourier", g->k_cos, g->k_sin, &g->n_kfourier,
                     msg) != 0 ||
@@ -1106,27 +1118,32 @@ static int read_mesh(gear_case *c, char *msg)
         e = find_entry(c, "kmb_fourier");
         return fail(msg, &e->at, e->key,
                     "out of range: sum of |a_n| + |b_n| = %.6g > 1 makes the "
-                    "stiffness negative", sum);
+                    "stiffness negative",
+                    sum);
     }
     e = find_entry(c, "crack_depth");
     if (e != NULL && !(g->crack_depth < 1.0)) {
         return fail(msg, &e->at, e->key,
-                    "out of range: must lie in [0, 1), got %.17g", g->crack_depth);
+                    "out of range: must lie in [0, 1), got %.17g",
+                    g->crack_depth);
     }
     for (i = 0; phase_keys[i] != NULL; ++i) {
         e = find_entry(c, phase_keys[i]);
         if (e != NULL && !has(c, "zp")) {
-            return fail(msg, &e->at, e->key,
-                        "needs zp (pinion teeth): the mesh phase is z_p theta2");
+            return fail(
+                msg, &e->at, e->key,
+                "needs zp (pinion teeth): the mesh phase is z_p theta2");
         }
     }
     if (has(c, "crack_tooth") || has(c, "crack_depth")) {
         if (!has(c, "crack_depth") || !has(c, "crack_tooth")) {
-            e = find_entry(c, has(c, "crack_tooth") ? "crack_tooth" : "crack_depth");
+            e = find_entry(c, has(c, "crack_tooth") ? "crack_tooth"
+                                                    : "crack_depth");
             return fail(msg, &e->at, e->key,
                         "give both crack_tooth and crack_depth");
         }
-        if (entry_int(c, "crack_tooth", 0, g->z_p - 1, &g->crack_tooth, msg) != 0) {
+        if (entry_int(c, "crack_tooth", 0, g->z_p - 1, &g->crack_tooth, msg) !=
+            0) {
             return -1;
         }
     }
@@ -1161,7 +1178,8 @@ static int finish(gear_case *c, char *msg)
     if (c->t_end / c->output_dt > MAX_ROWS) {
         e = find_entry(c, "t_end");
         return fail(msg, &e->at, "t_end",
-                    "out of range: t_end/output_dt exceeds %.0f rows", MAX_ROWS);
+                    "out of range: t_end/output_dt exceeds %.0f rows",
+                    MAX_ROWS);
     }
     e = find_entry(c, "theta0");
     if (e != NULL && fabs(c->theta0) > 1e9) {
@@ -1214,7 +1232,8 @@ int gear_case_load_buffer(gear_case *c, const char *path, const char *buf,
     }
     if (read_numbers(c, n_lines, msg) != 0 || read_words(c, msg) != 0 ||
         read_torque(c, &c->tin, "Tin", "Tin_profile", 1, n_lines, msg) != 0 ||
-        read_torque(c, &c->tout, "Tout", "Tout_profile", 0, n_lines, msg) != 0) {
+        read_torque(c, &c->tout, "Tout", "Tout_profile", 0, n_lines, msg) !=
+            0) {
         return -1;
     }
     return finish(c, msg);
@@ -1246,8 +1265,8 @@ const char *gear_case_origin(const gear_case *c, const char *key, char *buf,
         }
     }
     if (e == NULL) {
-        snprintf(buf, len, (strcmp(key, "fc") == 0) ? "derived: Tin/rp"
-                                                    : "default");
+        snprintf(buf, len,
+                 (strcmp(key, "fc") == 0) ? "derived: Tin/rp" : "default");
     } else if (e->at.line > 0 && strcmp(e->at.file, "--set") != 0) {
         snprintf(buf, len, "%s:%d", e->at.file, e->at.line);
     } else {
@@ -1258,12 +1277,13 @@ const char *gear_case_origin(const gear_case *c, const char *key, char *buf,
 
 void gear_case_print_inputs(const gear_case *c, FILE *f)
 {
-    static const char *const keys[] = {"rho", "E", "nu", "G", "r_shaft",
-                                       "L_shaft", "face_width", "kp", "kg",
-                                       "qmb_factor"};
-    const double vals[] = {c->geo.rho, c->geo.E, c->geo.nu, c->geo.G,
-                           c->geo.r_shaft, c->geo.L_shaft, c->geo.face_width,
-                           c->geo.kp, c->geo.kg, c->geo.qmb_factor};
+    static const char *const keys[] = {
+        "rho",     "E",          "nu", "G",  "r_shaft",
+        "L_shaft", "face_width", "kp", "kg", "qmb_factor"};
+    const double vals[] = {c->geo.rho,        c->geo.E,       c->geo.nu,
+                           c->geo.G,          c->geo.r_shaft, c->geo.L_shaft,
+                           c->geo.face_width, c->geo.kp,      c->geo.kg,
+                           c->geo.qmb_factor};
     char at[300];
     size_t i;
     for (i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
@@ -1280,8 +1300,9 @@ void gear_case_print_inputs(const gear_case *c, FILE *f)
         size_t j;
         int mesh_key = 0;
         static const char *const mesh_keys[] = {
-            "zp", "backlash", "backlash_damping", "contact_ratio", "kmb_single",
-            "kmb_double", "kmb_fourier", "ste", "crack_tooth", "crack_depth"};
+            "zp",          "backlash",   "backlash_damping", "contact_ratio",
+            "kmb_single",  "kmb_double", "kmb_fourier",      "ste",
+            "crack_tooth", "crack_depth"};
         for (j = 0; j < sizeof mesh_keys / sizeof mesh_keys[0]; ++j) {
             mesh_key |= strcmp(k, mesh_keys[j]) == 0;
         }

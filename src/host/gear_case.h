@@ -23,11 +23,11 @@ typedef struct gear_origin {
 /* A torque input: its core profile plus the host-owned arrays it uses. */
 typedef struct gear_torque {
     gear_profile prof;
-    gear_time *t;       /* PWL times (malloc'd, host only) */
-    gear_real *v;       /* PWL values */
-    gear_real *slope;   /* PWL slopes */
+    gear_time *t;     /* PWL times (malloc'd, host only) */
+    gear_real *v;     /* PWL values */
+    gear_real *slope; /* PWL slopes */
     size_t n;
-    char desc[128];     /* e.g. "pwl (4 points)", "file ramp.csv (1000 rows)" */
+    char desc[128]; /* e.g. "pwl (4 points)", "file ramp.csv (1000 rows)" */
 } gear_torque;
 
 /* One raw `key = value` entry before interpretation. */
@@ -61,13 +61,13 @@ typedef struct gear_derived {
 typedef struct gear_case {
     gear_params p;
     gear_geometry geo;
-    gear_mesh mesh;    /* nonlinear mesh (zeroed: the paper's linear mesh) */
+    gear_mesh mesh; /* nonlinear mesh (zeroed: the paper's linear mesh) */
     gear_torque tin, tout;
-    double t_end;      /* s, > 0 */
-    double dt;         /* s, 0 = automatic */
-    double output_dt;  /* s, > 0 */
-    double omega0;     /* rad/s */
-    double theta0;     /* rad */
+    double t_end;     /* s, > 0 */
+    double dt;        /* s, 0 = automatic */
+    double output_dt; /* s, > 0 */
+    double omega0;    /* rad/s */
+    double theta0;    /* rad */
     gear_start start;
     char solver[32];   /* rk4 (default), arkode, arkode-implicit, ... */
     double rtol, atol; /* ARKode tolerances, 0 = solver default */
@@ -76,7 +76,7 @@ typedef struct gear_case {
     /* the raw entries, for --check and origins */
     gear_entry *entries;
     size_t n_entries;
-    const char *path;  /* the parameter file */
+    const char *path; /* the parameter file */
 } gear_case;
 
 /* Read and interpret `path`, then apply `n_set` overrides "KEY=VALUE".

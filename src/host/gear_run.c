@@ -39,7 +39,8 @@ static int choose_step(gear_run *r, char *msg)
             snprintf(what, sizeof what,
                      "dt = %.17g s must divide output_dt = %.17g s into whole "
                      "steps (try %.17g)",
-                     c->dt, c->output_dt, c->output_dt / ceil(c->output_dt / c->dt));
+                     c->dt, c->output_dt,
+                     c->output_dt / ceil(c->output_dt / c->dt));
             return key_fail(r, "dt", msg, what);
         }
         r->h = c->output_dt / n;
@@ -66,7 +67,8 @@ int gear_run_prepare(gear_run *r, gear_case *c, char *msg)
     if (err != GEAR_OK) {
         return key_fail(r, "Tin_profile", msg, gear_strerror(err));
     }
-    err = gear_state_init(&r->s0, &r->model, c->start, c->omega0, c->theta0, 0.0);
+    err =
+        gear_state_init(&r->s0, &r->model, c->start, c->omega0, c->theta0, 0.0);
     if (err != GEAR_OK) {
         return key_fail(r, "start", msg, gear_strerror(err));
     }
@@ -75,8 +77,7 @@ int gear_run_prepare(gear_run *r, gear_case *c, char *msg)
     }
     r->n_rows = (uint64_t)floor(c->t_end / c->output_dt + 1e-9) + 1u;
     inv = floor(1.0 / c->output_dt + 0.5);
-    r->rows_per_second =
-        fabs(inv * c->output_dt - 1.0) < 1e-12 ? inv : 0.0;
+    r->rows_per_second = fabs(inv * c->output_dt - 1.0) < 1e-12 ? inv : 0.0;
     return 0;
 }
 
@@ -114,7 +115,8 @@ int gear_solve_rk4(const gear_run *r, gear_row_sink sink, void *ctx,
     snprintf(st->desc, sizeof st->desc,
              "rk4 (core, stage-wise), h = %.6g s (%llu per output, "
              "h |lambda_max| = %.3g)",
-             r->h, (unsigned long long)r->steps_per_row, r->h * r->model.lambda_max);
+             r->h, (unsigned long long)r->steps_per_row,
+             r->h * r->model.lambda_max);
     for (k = 0; k < r->n_rows; ++k) {
         if (k > 0) {
             for (i = 0; i < r->steps_per_row; ++i) {

@@ -13,7 +13,7 @@
 
 /* One output row: absolute angles (rad) and rates (rad/s) of bodies 1..4. */
 typedef struct gear_row {
-    double t;                 /* s, exactly k * output_dt (correctly rounded) */
+    double t; /* s, exactly k * output_dt (correctly rounded) */
     double theta[4], omega[4];
     double mesh_deflection_m; /* rp th2 - rg th3 */
     double mesh_rate_mps;     /* d' = rp w2 - rg w3 */
@@ -34,10 +34,10 @@ typedef struct gear_run {
     gear_case *c;
     gear_model model;
     gear_state s0;
-    double h;                /* RK4 step, s (auto or dt) */
-    uint64_t steps_per_row;  /* output_dt / h */
-    uint64_t n_rows;         /* rows including t = 0 */
-    double rows_per_second;  /* 1/output_dt when it is an integer, else 0 */
+    double h;               /* RK4 step, s (auto or dt) */
+    uint64_t steps_per_row; /* output_dt / h */
+    uint64_t n_rows;        /* rows including t = 0 */
+    double rows_per_second; /* 1/output_dt when it is an integer, else 0 */
 } gear_run;
 
 /* Build model, profiles, initial state and step from a loaded case.

@@ -126,8 +126,8 @@ static void model_jacobian(const gear_model *m, double J[GEAR_NX][GEAR_NX])
  * within one revolution (the mesh phase reads it) and adds w1_b to
  * theta1'. */
 
-#define TWO_PI_HI 6.283185307179586232     /* 2 pi rounded to double */
-#define TWO_PI_LO 2.4492935982947064e-16   /* 2 pi - TWO_PI_HI */
+#define TWO_PI_HI 6.283185307179586232   /* 2 pi rounded to double */
+#define TWO_PI_LO 2.4492935982947064e-16 /* 2 pi - TWO_PI_HI */
 
 static void two_sum(double a, double b, double *s, double *e)
 {
@@ -232,16 +232,18 @@ static const char *flag_hint(ark_kind kind, int flag)
                    : " (too many steps per output interval)";
     }
     if (flag == ARK_TOO_MUCH_ACC) {
-        return " (tolerances too tight for double precision: raise --rtol/--atol)";
+        return " (tolerances too tight for double precision: raise "
+               "--rtol/--atol)";
     }
     return "";
 }
 
-static int ark_fail(const ark_solver *a, const char *call, int flag,
-                    double t, char *msg)
+static int ark_fail(const ark_solver *a, const char *call, int flag, double t,
+                    char *msg)
 {
     char *name = gear_sun_flag_name(a->stepper, (long)flag);
-    snprintf(msg, GEAR_CASE_MSG, "%s: ARKode %s failed with %s (flag %d) at "
+    snprintf(msg, GEAR_CASE_MSG,
+             "%s: ARKode %s failed with %s (flag %d) at "
              "t = %.9g s%s",
              a->name, call, name != NULL ? name : "an unknown flag", flag, t,
              flag_hint(a->kind, flag));
@@ -344,10 +346,8 @@ static ARKodeButcherTable with_fsal_stage(ARKodeButcherTable B)
 static ARKodeButcherTable classic_rk4(void)
 {
     sunrealtype c[4] = {0.0, 0.5, 0.5, 1.0};
-    sunrealtype A[16] = {0.0, 0.0, 0.0, 0.0,
-                         0.5, 0.0, 0.0, 0.0,
-                         0.0, 0.5, 0.0, 0.0,
-                         0.0, 0.0, 1.0, 0.0};
+    sunrealtype A[16] = {0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0,
+                         0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0};
     sunrealtype b[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
     return with_fsal_stage(ARKodeButcherTable_Create(4, 4, 0, c, A, b, NULL));
 }
@@ -385,8 +385,8 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
         return alloc_fail(a, "integrator", msg);
     }
     gear_sun_quiet(a->ctx, a->mem, a->stepper);
-    ARK_CHECK(a, "SetUserData", GEAR_ARK(a->stepper, SetUserData)(a->mem, &a->d),
-              0.0, msg);
+    ARK_CHECK(a, "SetUserData",
+              GEAR_ARK(a->stepper, SetUserData)(a->mem, &a->d), 0.0, msg);
     /* steps per output interval (ARKode's limit is per Evolve call): the
      * adaptive solvers GEAR_ARKODE_MAX_STEPS, or GEAR_ARKODE_MAX_RATE per
      * simulated second on long rows; the fixed step steps_per_row plus the
@@ -403,7 +403,8 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
                         : -1L;
     }
     ARK_CHECK(a, "SetMaxNumSteps",
-              GEAR_ARK(a->stepper, SetMaxNumSteps)(a->mem, max_steps), 0.0, msg);
+              GEAR_ARK(a->stepper, SetMaxNumSteps)(a->mem, max_steps), 0.0,
+              msg);
 
     switch (a->kind) {
     case ARK_KIND_ERK:
@@ -411,17 +412,20 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
         if (a->B == NULL) {
             return alloc_fail(a, "Butcher table", msg);
         }
-        ARK_CHECK(a, "ERKStepSetTable", ERKStepSetTable(a->mem, a->B), 0.0, msg);
-        ARK_CHECK(a, "SVtolerances",
-                  GEAR_ARK(a->stepper, SVtolerances)(a->mem, a->rtol, a->abstol),
-                  0.0, msg);
+        ARK_CHECK(a, "ERKStepSetTable", ERKStepSetTable(a->mem, a->B), 0.0,
+                  msg);
+        ARK_CHECK(
+            a, "SVtolerances",
+            GEAR_ARK(a->stepper, SVtolerances)(a->mem, a->rtol, a->abstol), 0.0,
+            msg);
         break;
     case ARK_KIND_RK4:
         a->B = classic_rk4();
         if (a->B == NULL) {
             return alloc_fail(a, "Butcher table", msg);
         }
-        ARK_CHECK(a, "ERKStepSetTable", ERKStepSetTable(a->mem, a->B), 0.0, msg);
+        ARK_CHECK(a, "ERKStepSetTable", ERKStepSetTable(a->mem, a->B), 0.0,
+                  msg);
         ARK_CHECK(a, "SetFixedStep",
                   GEAR_ARK(a->stepper, SetFixedStep)(a->mem, r->h), 0.0, msg);
         break;
@@ -431,9 +435,10 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
                   ARKStepSetTableNum(a->mem, ARKODE_ARK548L2SA_DIRK_8_4_5,
                                      ARKODE_ERK_NONE),
                   0.0, msg);
-        ARK_CHECK(a, "SVtolerances",
-                  GEAR_ARK(a->stepper, SVtolerances)(a->mem, a->rtol, a->abstol),
-                  0.0, msg);
+        ARK_CHECK(
+            a, "SVtolerances",
+            GEAR_ARK(a->stepper, SVtolerances)(a->mem, a->rtol, a->abstol), 0.0,
+            msg);
         a->A = SUNDenseMatrix(GEAR_NX, GEAR_NX, a->ctx);
         if (a->A == NULL) {
             return alloc_fail(a, "dense matrix", msg);
@@ -450,8 +455,10 @@ static int setup(ark_solver *a, const gear_run *r, char *msg)
          * Newton iterated to convergence. */
         if (gear_model_is_linear(&r->model)) {
             model_jacobian(&r->model, a->d.J);
-            ARK_CHECK(a, "SetJacFn", GEAR_ARK_LS(SetJacFn)(a->mem, jac), 0.0, msg);
-            ARK_CHECK(a, "SetLinear", GEAR_ARK_LS(SetLinear)(a->mem, 0), 0.0, msg);
+            ARK_CHECK(a, "SetJacFn", GEAR_ARK_LS(SetJacFn)(a->mem, jac), 0.0,
+                      msg);
+            ARK_CHECK(a, "SetLinear", GEAR_ARK_LS(SetLinear)(a->mem, 0), 0.0,
+                      msg);
         }
         break;
     }
@@ -482,7 +489,8 @@ static int reset_at(ark_solver *a, double t, char *msg)
     read_counters(a, before);
     if (a->kind != ARK_KIND_RK4) {
         sunrealtype hnext = 0.0;
-        if (GEAR_ARK(a->stepper, GetCurrentStep)(a->mem, &hnext) >= 0 && hnext > 0.0) {
+        if (GEAR_ARK(a->stepper, GetCurrentStep)(a->mem, &hnext) >= 0 &&
+            hnext > 0.0) {
             ARK_CHECK(a, "SetInitStep",
                       GEAR_ARK(a->stepper, SetInitStep)(a->mem, hnext), t, msg);
         }
@@ -522,8 +530,10 @@ static double next_corner(const gear_model *m, double t, double tiny)
 
 static int nonfinite(const ark_solver *a, double t, char *msg)
 {
-    snprintf(msg, GEAR_CASE_MSG, "%s: the solution went non-finite by "
-             "t = %.9g s", a->name, t);
+    snprintf(msg, GEAR_CASE_MSG,
+             "%s: the solution went non-finite by "
+             "t = %.9g s",
+             a->name, t);
     return 1;
 }
 
@@ -582,9 +592,10 @@ static int integrate_adaptive(ark_solver *a, const gear_run *r,
                 gear_state s;
                 int flag;
                 ARK_CHECK(a, "SetStopTime",
-                          GEAR_ARK(a->stepper, SetStopTime)(a->mem, target), t, msg);
+                          GEAR_ARK(a->stepper, SetStopTime)(a->mem, target), t,
+                          msg);
                 flag = GEAR_ARK(a->stepper, Evolve)(a->mem, target, a->y, &tret,
-                                                     ARK_NORMAL);
+                                                    ARK_NORMAL);
                 if (flag < 0) {
                     return ark_fail(a, "Evolve", flag, (double)tret, msg);
                 }
@@ -622,7 +633,8 @@ static int rk4_piece(ark_solver *a, double t_from, double hs, int restart,
     if (*moved && (restart || !(hs == *h_cur))) {
         if (!(hs == *h_cur)) {
             ARK_CHECK(a, "SetFixedStep",
-                      GEAR_ARK(a->stepper, SetFixedStep)(a->mem, hs), t_from, msg);
+                      GEAR_ARK(a->stepper, SetFixedStep)(a->mem, hs), t_from,
+                      msg);
         }
         if (reset_at(a, t_from, msg) != 0) {
             return 1;
@@ -633,7 +645,7 @@ static int rk4_piece(ark_solver *a, double t_from, double hs, int restart,
     }
     *h_cur = hs;
     flag = GEAR_ARK(a->stepper, Evolve)(a->mem, t_from + hs, a->y, &tret,
-                                         ARK_ONE_STEP);
+                                        ARK_ONE_STEP);
     if (flag < 0) {
         return ark_fail(a, "Evolve", flag, (double)tret, msg);
     }
@@ -646,8 +658,8 @@ static int rk4_piece(ark_solver *a, double t_from, double hs, int restart,
  * split at them; one ARKode step (ARK_ONE_STEP) per step or piece, so
  * there is no stop-time clipping (whose shortened steps, measured against
  * ARKode's accumulated time, drift from t = n h by round-off every row). */
-static int integrate_fixed(ark_solver *a, const gear_run *r,
-                           gear_row_sink sink, void *ctx, char *msg)
+static int integrate_fixed(ark_solver *a, const gear_run *r, gear_row_sink sink,
+                           void *ctx, char *msg)
 {
     const double h = r->h;
     uint64_t step = 0, k, i;
@@ -697,11 +709,12 @@ static void describe(const ark_solver *a, const gear_run *r, gear_stats *st)
                  r->h, (unsigned long long)r->steps_per_row);
         break;
     case ARK_KIND_DIRK:
-        snprintf(st->desc, sizeof st->desc,
-                 "arkode-implicit: ARKStep DIRK ARK548L2SA_DIRK_8_4_5, dense LU, "
-                 "%s Jacobian, rtol %.3g, atol %.3g (scaled)",
-                 gear_model_is_linear(&r->model) ? "exact" : "difference-quotient",
-                 a->rtol, a->atol);
+        snprintf(
+            st->desc, sizeof st->desc,
+            "arkode-implicit: ARKStep DIRK ARK548L2SA_DIRK_8_4_5, dense LU, "
+            "%s Jacobian, rtol %.3g, atol %.3g (scaled)",
+            gear_model_is_linear(&r->model) ? "exact" : "difference-quotient",
+            a->rtol, a->atol);
         break;
     case ARK_KIND_ERK:
     default:
@@ -750,8 +763,8 @@ int gear_solve_arkode(const gear_run *r, gear_row_sink sink, void *ctx,
     return solve(r, ARK_KIND_ERK, "arkode", sink, ctx, st, msg);
 }
 
-int gear_solve_arkode_implicit(const gear_run *r, gear_row_sink sink,
-                               void *ctx, gear_stats *st, char *msg)
+int gear_solve_arkode_implicit(const gear_run *r, gear_row_sink sink, void *ctx,
+                               gear_stats *st, char *msg)
 {
     return solve(r, ARK_KIND_DIRK, "arkode-implicit", sink, ctx, st, msg);
 }

@@ -33,13 +33,15 @@
 
 #include "gear_run.h"
 
-#define GEAR_ARKODE_RTOL 1e-8      /* default relative tolerance */
-#define GEAR_ARKODE_ATOL 1e-12     /* default absolute tolerance (scaled) */
-#define GEAR_ARKODE_SCALE_D 1e-6   /* atol scale of the mesh deflection, m */
-#define GEAR_ARKODE_SCALE_VD 1e-3  /* atol scale of its rate, m/s */
-#define GEAR_ARKODE_MAX_STEPS 100000L /* internal steps per output interval, */
-#define GEAR_ARKODE_MAX_RATE 1e8      /* or per simulated second if more:
-                                         beyond, ARK_TOO_MUCH_WORK (exit 1) */
+#define GEAR_ARKODE_RTOL 1e-8         /* default relative tolerance */
+#define GEAR_ARKODE_ATOL 1e-12        /* default absolute tolerance (scaled) */
+#define GEAR_ARKODE_SCALE_D 1e-6      /* atol scale of the mesh deflection, m */
+#define GEAR_ARKODE_SCALE_VD 1e-3     /* atol scale of its rate, m/s */
+#define GEAR_ARKODE_MAX_STEPS 100000L /* internal steps per output interval,   \
+                                       */
+#define GEAR_ARKODE_MAX_RATE                                                   \
+    1e8 /* or per simulated second if more:                                    \
+           beyond, ARK_TOO_MUCH_WORK (exit 1) */
 
 /* `arkode`: adaptive explicit RK, ERKStep with ARKODE_VERNER_8_5_6
  * (8 stages, order 6, embedded order 5), named explicitly since the
@@ -54,8 +56,8 @@ int gear_solve_arkode(const gear_run *r, gear_row_sink sink, void *ctx,
  * Jacobian, obtained from gear_model_deriv column by column, and ARKode is
  * told the problem is linear (one Newton iteration per stage); with a
  * nonlinear mesh, ARKode's difference-quotient Jacobian and full Newton. */
-int gear_solve_arkode_implicit(const gear_run *r, gear_row_sink sink,
-                               void *ctx, gear_stats *st, char *msg);
+int gear_solve_arkode_implicit(const gear_run *r, gear_row_sink sink, void *ctx,
+                               gear_stats *st, char *msg);
 
 /* `arkode-rk4`: ERKStep with the classic RK4 table (built with
  * ARKodeButcherTable_Create; ARKode ships none) at the run's fixed step

@@ -44,14 +44,14 @@
 #define GEAR_SUN_COMM_NULL NULL
 #endif
 
-#if SUNDIALS_VERSION_MAJOR > 7 || \
+#if SUNDIALS_VERSION_MAJOR > 7 ||                                              \
     (SUNDIALS_VERSION_MAJOR == 7 && SUNDIALS_VERSION_MINOR >= 1)
 #define GEAR_ARKODE_SHARED_API 1
 #else
 #define GEAR_ARKODE_SHARED_API 0
 #endif
 
-#if SUNDIALS_VERSION_MAJOR > 7 || \
+#if SUNDIALS_VERSION_MAJOR > 7 ||                                              \
     (SUNDIALS_VERSION_MAJOR == 7 && SUNDIALS_VERSION_MINOR >= 2)
 #define GEAR_ARKODE_RHS_PARTITIONS 1
 #else

@@ -22,8 +22,9 @@
 #include "gear_case.h"
 #include "gear_derive.h"
 
-#define REL(a, b, tol) ck_assert_msg(fabs((a) - (b)) <= (tol) * fabs(b), \
-                                     "%.17g vs %.17g", (double)(a), (double)(b))
+#define REL(a, b, tol)                                                         \
+    ck_assert_msg(fabs((a) - (b)) <= (tol)*fabs(b), "%.17g vs %.17g",          \
+                  (double)(a), (double)(b))
 
 START_TEST(formulas_match_hand_calculations)
 {
@@ -52,7 +53,10 @@ static void write_params(const char *text)
     fclose(f);
 }
 
-static void teardown(void) { unlink(path); }
+static void teardown(void)
+{
+    unlink(path);
+}
 
 static int load(gear_case *c, const char *text, const char *const *set,
                 size_t n_set, char *msg)
@@ -62,7 +66,8 @@ static int load(gear_case *c, const char *text, const char *const *set,
 }
 
 #define BASE "qc = 0.06\nrp = 0.015\nrg = 0.03\nTin = 35\nt_end = 0.01\n"
-#define LUMPED "Im = 0.0012\nIp = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 163.33\n"
+#define LUMPED                                                                 \
+    "Im = 0.0012\nIp = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 163.33\n"
 
 START_TEST(example_derives_table1_kmb_and_fc)
 {
@@ -78,8 +83,8 @@ START_TEST(example_derives_table1_kmb_and_fc)
                      "derived: eq. 8: pi E face_width / (4 (1 - nu))");
     ck_assert_str_eq(gear_case_origin(&c, "fc", at, sizeof at),
                      "derived: Tin / rp");
-    ck_assert_ptr_nonnull(strstr(gear_case_origin(&c, "G", at, sizeof at),
-                                 "eq. 7"));
+    ck_assert_ptr_nonnull(
+        strstr(gear_case_origin(&c, "G", at, sizeof at), "eq. 7"));
     ck_assert_ptr_nonnull(strstr(gear_case_origin(&c, "E", at, sizeof at),
                                  "aluminium_geometry.params:"));
     ck_assert_double_eq(c.p.qmb, 9429.55); /* given: wins */
@@ -102,11 +107,15 @@ START_TEST(everything_derived)
     REL(c.p.Ig, pi * 0.01 * 7850 * pow(0.03, 4) / 2, 1e-14);
     REL(c.p.kc, pi * G * pow(0.006, 4) / 0.8, 1e-14);
     REL(c.p.kmb, pi * 206e9 * 0.01 / 2.8, 1e-14);
-    REL(c.p.qmb, 0.2 * sqrt(c.p.kmb / (0.015 * 0.015 / c.p.Ip +
-                                       0.03 * 0.03 / c.p.Ig)), 1e-14);
-    ck_assert_ptr_nonnull(strstr(gear_case_origin(&c, "Ip", at, sizeof at), "eq. 5"));
-    ck_assert_ptr_nonnull(strstr(gear_case_origin(&c, "kc", at, sizeof at), "eq. 6"));
-    ck_assert_ptr_nonnull(strstr(gear_case_origin(&c, "qmb", at, sizeof at), "eq. 10"));
+    REL(c.p.qmb,
+        0.2 * sqrt(c.p.kmb / (0.015 * 0.015 / c.p.Ip + 0.03 * 0.03 / c.p.Ig)),
+        1e-14);
+    ck_assert_ptr_nonnull(
+        strstr(gear_case_origin(&c, "Ip", at, sizeof at), "eq. 5"));
+    ck_assert_ptr_nonnull(
+        strstr(gear_case_origin(&c, "kc", at, sizeof at), "eq. 6"));
+    ck_assert_ptr_nonnull(
+        strstr(gear_case_origin(&c, "qmb", at, sizeof at), "eq. 10"));
     gear_case_free(&c);
 }
 END_TEST
@@ -144,7 +153,8 @@ START_TEST(lumped_value_wins)
     ck_assert_double_eq(c.p.kmb, 4e8);
     ck_assert_double_eq(c.p.qmb, 100.0);
     ck_assert_double_eq(c.geo.G, 80e9); /* given G wins over eq. 7 */
-    ck_assert_ptr_nonnull(strstr(gear_case_origin(&c, "kmb", at, sizeof at), ":9"));
+    ck_assert_ptr_nonnull(
+        strstr(gear_case_origin(&c, "kmb", at, sizeof at), ":9"));
     gear_case_free(&c);
     ck_assert_msg(load(&c, text, set, 1, msg) == 0, "%s", msg);
     ck_assert_double_eq(c.p.kmb, 3e8);
@@ -161,11 +171,13 @@ START_TEST(missing_inputs_are_named)
         {"Ip = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 1\nkmb = 1e8\n" BASE,
          "key 'Im': missing required key (or rho, r_shaft, L_shaft for eq. 5)"},
         {LUMPED BASE, "key 'kmb': missing required key (or E, nu, face_width"},
-        {"Im = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 1\nkmb = 1e8\nrho = 2700\n" BASE,
+        {"Im = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 1\nkmb = 1e8\nrho = "
+         "2700\n" BASE,
          "key 'Ip': missing required key (or rho, face_width for eq. 5)"},
         {"Im = 1\nIp = 1\nIg = 1\nIL = 1\nkmb = 1e8\nr_shaft = 0.006\n"
          "L_shaft = 1\nE = 69e9\n" BASE,
-         "key 'kc': missing required key (or r_shaft, L_shaft and G (or E, nu)"},
+         "key 'kc': missing required key (or r_shaft, L_shaft and G (or E, "
+         "nu)"},
         {LUMPED "E = 69e9\nnu = 0.5\nface_width = 0.006\n" BASE,
          "key 'nu': out of range: must lie in (-1, 0.5)"},
         {LUMPED "kp = -1\n" BASE, "key 'kp': out of range: must be > 0"},
@@ -175,7 +187,8 @@ START_TEST(missing_inputs_are_named)
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         ck_assert_int_ne(load(&c, bad[i].text, NULL, 0, msg), 0);
-        ck_assert_msg(strstr(msg, bad[i].expect) != NULL, "case %zu: %s", i, msg);
+        ck_assert_msg(strstr(msg, bad[i].expect) != NULL, "case %zu: %s", i,
+                      msg);
         gear_case_free(&c);
     }
 }
@@ -186,17 +199,22 @@ START_TEST(check_prints_every_origin)
     char cmd[1024], out[8192];
     FILE *p;
     size_t n;
-    snprintf(cmd, sizeof cmd, "%s --check %s/examples/aluminium_geometry.params",
-             GEARC_EXE, GEAR_SOURCE_DIR);
+    snprintf(cmd, sizeof cmd,
+             "%s --check %s/examples/aluminium_geometry.params", GEARC_EXE,
+             GEAR_SOURCE_DIR);
     p = popen(cmd, "r");
     ck_assert_ptr_nonnull(p);
     n = fread(out, 1, sizeof out - 1, p);
     out[n] = '\0';
     ck_assert_int_eq(pclose(p), 0);
-    ck_assert_msg(strstr(out, "kmb        = 485305730.81573") != NULL, "%s", out);
-    ck_assert_ptr_nonnull(strstr(out, "(derived: eq. 8: pi E face_width / (4 (1 - nu)))"));
-    ck_assert_ptr_nonnull(strstr(out, "fc         = 2333.3333333333335     (derived: Tin / rp)"));
-    ck_assert_ptr_nonnull(strstr(out, "face_width = 0.0060000000000000001  (/"));
+    ck_assert_msg(strstr(out, "kmb        = 485305730.81573") != NULL, "%s",
+                  out);
+    ck_assert_ptr_nonnull(
+        strstr(out, "(derived: eq. 8: pi E face_width / (4 (1 - nu)))"));
+    ck_assert_ptr_nonnull(
+        strstr(out, "fc         = 2333.3333333333335     (derived: Tin / rp)"));
+    ck_assert_ptr_nonnull(
+        strstr(out, "face_width = 0.0060000000000000001  (/"));
     ck_assert_ptr_nonnull(strstr(out, "(derived: eq. 7: E / (2 (1 + nu)))"));
 }
 END_TEST

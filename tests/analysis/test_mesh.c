@@ -33,7 +33,10 @@
 
 static gear_params P;
 
-static void setup(void) { gear_params_table1(&P); }
+static void setup(void)
+{
+    gear_params_table1(&P);
+}
 
 /* A relative state with the pinion at theta2 (rad), deflection d, rate vd. */
 static void state_at(gear_real *y, double theta2, double d, double vd)
@@ -71,7 +74,7 @@ START_TEST(zero_features_are_the_linear_model_bit_for_bit)
     g.k_single = g.k_double = P.kmb; /* amplitude 0 */
     g.n_kfourier = 2;                /* all coefficients 0 */
     g.n_ste = 3;
-    g.crack_tooth = 4;               /* depth 0: no crack */
+    g.crack_tooth = 4; /* depth 0: no crack */
     ck_assert_int_eq(gear_model_init(&lin, &P), GEAR_OK);
     ck_assert_int_eq(gear_model_init(&nl, &P), GEAR_OK);
     ck_assert_int_eq(gear_model_set_mesh(&nl, &g), GEAR_OK);
@@ -81,7 +84,8 @@ START_TEST(zero_features_are_the_linear_model_bit_for_bit)
     gear_profile_const(&tout, 2.0);
     ck_assert_int_eq(gear_model_set_profiles(&lin, &tin, &tout), GEAR_OK);
     ck_assert_int_eq(gear_model_set_profiles(&nl, &tin, &tout), GEAR_OK);
-    ck_assert_int_eq(gear_state_init(&a, &lin, GEAR_START_REST, 10.0, 0.3, 0.0), GEAR_OK);
+    ck_assert_int_eq(gear_state_init(&a, &lin, GEAR_START_REST, 10.0, 0.3, 0.0),
+                     GEAR_OK);
     b = a;
     run_core(&lin, &a, 1.7e-6, 6000);
     run_core(&nl, &b, 1.7e-6, 6000);
@@ -104,15 +108,16 @@ START_TEST(zero_feature_keys_give_identical_csv)
     int i;
     static const char *const solvers[] = {"rk4", "rk4-stagewise"};
     for (i = 0; i < 2; ++i) {
-        snprintf(cmd, sizeof cmd,
-                 "cd %s && %s --batch examples/table1.params --solver %s -o "
-                 "/tmp/gearc_mesh_a.csv && %s --batch examples/table1.params "
-                 "--solver %s --set zp=20 --set backlash=0 --set contact_ratio=1.6 "
-                 "--set kmb_single=485303730.0 --set kmb_double=485303730.0 "
-                 "--set 'ste=0 0' --set crack_tooth=3 --set crack_depth=0 "
-                 "-o /tmp/gearc_mesh_b.csv && cmp /tmp/gearc_mesh_a.csv "
-                 "/tmp/gearc_mesh_b.csv",
-                 GEAR_SOURCE_DIR, GEARC_EXE, solvers[i], GEARC_EXE, solvers[i]);
+        snprintf(
+            cmd, sizeof cmd,
+            "cd %s && %s --batch examples/table1.params --solver %s -o "
+            "/tmp/gearc_mesh_a.csv && %s --batch examples/table1.params "
+            "--solver %s --set zp=20 --set backlash=0 --set contact_ratio=1.6 "
+            "--set kmb_single=485303730.0 --set kmb_double=485303730.0 "
+            "--set 'ste=0 0' --set crack_tooth=3 --set crack_depth=0 "
+            "-o /tmp/gearc_mesh_b.csv && cmp /tmp/gearc_mesh_a.csv "
+            "/tmp/gearc_mesh_b.csv",
+            GEAR_SOURCE_DIR, GEARC_EXE, solvers[i], GEARC_EXE, solvers[i]);
         ck_assert_msg(system(cmd) == 0, "%s", cmd);
     }
     remove("/tmp/gearc_mesh_a.csv");
@@ -140,7 +145,8 @@ START_TEST(backlash_force_by_hand)
                             P.kmb * 1e-6 + P.qmb * vd, 1e-9);
     state_at(y, 0.0, -d0 - 0.5 * b, vd);
     ck_assert_int_eq(gear_mesh_piece(&m, y), GEAR_PIECE_DEAD);
-    ck_assert_double_eq_tol(gear_model_mesh_force(&m, y), -P.fc + P.qmb * vd, 1e-9);
+    ck_assert_double_eq_tol(gear_model_mesh_force(&m, y), -P.fc + P.qmb * vd,
+                            1e-9);
     state_at(y, 0.0, -d0 - b - 2e-6, vd);
     ck_assert_int_eq(gear_mesh_piece(&m, y), GEAR_PIECE_BACK);
     ck_assert_double_eq_tol(gear_model_mesh_force(&m, y) + P.fc,
@@ -177,13 +183,13 @@ START_TEST(time_varying_stiffness_by_hand)
     g.k_double = 6e8;
     ck_assert_int_eq(gear_model_init(&m, &P), GEAR_OK);
     ck_assert_int_eq(gear_model_set_mesh(&m, &g), GEAR_OK);
-    state_at(y, 7.3 * per, d, 0.0);     /* 0.3 of a period: two pairs */
+    state_at(y, 7.3 * per, d, 0.0); /* 0.3 of a period: two pairs */
     ck_assert_int_eq(gear_mesh_piece(&m, y), GEAR_PIECE_DOUBLE);
     ck_assert_double_eq_tol(gear_mesh_stiffness(&m, y), 6e8, 1e-6);
     /* F - fc = k (d + d0) - fc */
     ck_assert_double_eq_tol(gear_model_mesh_force(&m, y),
                             6e8 * (d + P.fc / P.kmb) - P.fc, 1e-7);
-    state_at(y, 7.8 * per, d, 0.0);     /* 0.8: one pair */
+    state_at(y, 7.8 * per, d, 0.0); /* 0.8: one pair */
     ck_assert_int_eq(gear_mesh_piece(&m, y), 0);
     ck_assert_double_eq_tol(gear_mesh_stiffness(&m, y), 4e8, 1e-6);
     /* the stability limit follows the peak stiffness 6e8 */
@@ -204,7 +210,8 @@ START_TEST(time_varying_stiffness_by_hand)
     ck_assert_int_eq(gear_model_set_mesh(&m, &g), GEAR_OK);
     state_at(y, 0.3, d, 0.0);
     ck_assert_double_eq_tol(gear_mesh_stiffness(&m, y),
-                            P.kmb * (1.0 + 0.1 * cos(6.0) + 0.05 * sin(12.0)), 1e-4);
+                            P.kmb * (1.0 + 0.1 * cos(6.0) + 0.05 * sin(12.0)),
+                            1e-4);
     g.k_cos[0] = 0.99; /* |a| + |b| > 1: negative stiffness */
     ck_assert_int_eq(gear_model_set_mesh(&m, &g), GEAR_ERR_RANGE);
     g.k_cos[0] = 0.1;
@@ -290,7 +297,8 @@ START_TEST(split_steps_keep_fourth_order)
     double e1, e2;
     int k;
     square_case(&m, &g);
-    ck_assert_int_eq(gear_state_init(&s0, &m, GEAR_START_REST, 0.0, 0.0, 0.0), GEAR_OK);
+    ck_assert_int_eq(gear_state_init(&s0, &m, GEAR_START_REST, 0.0, 0.0, 0.0),
+                     GEAR_OK);
     for (k = 0; k < 4; ++k) {
         const double h = h0 / (double)(1 << (2 * k == 6 ? 3 : k));
         s[k] = s0;
@@ -299,11 +307,12 @@ START_TEST(split_steps_keep_fourth_order)
     /* s[0] h, s[1] h/2, s[2] h/4, s[3] h/8 (reference) */
     e1 = state_diff(&s[0], &s[3]);
     e2 = state_diff(&s[1], &s[3]);
-    ck_assert_msg(e1 / e2 > 12.0, "error ratio %.3g (h: %.3g, h/2: %.3g)", e1 / e2,
-                  e1, e2);
+    ck_assert_msg(e1 / e2 > 12.0, "error ratio %.3g (h: %.3g, h/2: %.3g)",
+                  e1 / e2, e1, e2);
     ck_assert_msg(e1 < 1e-8, "error at the default step %.3g", e1);
     printf("square wave + crack, 0.01 s: error %.3g at h = 1.49e-6 s, %.3g at "
-           "h/2 (ratio %.1f)\n", e1, e2, e1 / e2);
+           "h/2 (ratio %.1f)\n",
+           e1, e2, e1 / e2);
 }
 END_TEST
 
@@ -360,7 +369,8 @@ static void ks_case(const char *backlash, double loss_lo, double loss_hi,
     gear_stats st;
     rows a = {0, 0, NULL};
     double loss, back, peak;
-    snprintf(path, sizeof path, "%s/examples/backlash_ks.params", GEAR_SOURCE_DIR);
+    snprintf(path, sizeof path, "%s/examples/backlash_ks.params",
+             GEAR_SOURCE_DIR);
     snprintf(set, sizeof set, "backlash=%s", backlash);
     sets[0] = set;
     ck_assert_msg(gear_case_load(&c, path, sets, 1, msg) == 0, "%s", msg);
@@ -383,18 +393,20 @@ static void ks_case(const char *backlash, double loss_lo, double loss_hi,
         ck_assert_uint_eq(a.n, b.n);
         contact_figures(&r, &b, &loss_ref, &back_ref, &peak_ref);
         /* the same rows out of contact (20001 rows: one row is 5e-5) */
-        ck_assert_msg(fabs(loss - loss_ref) <= 1e-4 && fabs(back - back_ref) <= 1e-4,
-                      "loss %.5f vs %.5f, back %.5f vs %.5f", loss, loss_ref, back,
-                      back_ref);
-        ck_assert_msg(fabs(peak - peak_ref) <= 1e-8 * peak_ref, "peak %.12g vs %.12g",
-                      peak, peak_ref);
+        ck_assert_msg(fabs(loss - loss_ref) <= 1e-4 &&
+                          fabs(back - back_ref) <= 1e-4,
+                      "loss %.5f vs %.5f, back %.5f vs %.5f", loss, loss_ref,
+                      back, back_ref);
+        ck_assert_msg(fabs(peak - peak_ref) <= 1e-8 * peak_ref,
+                      "peak %.12g vs %.12g", peak, peak_ref);
         for (i = 0; i < a.n; ++i) {
             for (j = 0; j < 4; ++j) {
                 ref_max[j] = fmax(ref_max[j], fabs(b.r[i].theta[j]));
                 ref_max[4 + j] = fmax(ref_max[4 + j], fabs(b.r[i].omega[j]));
-                dif_max[j] = fmax(dif_max[j], fabs(a.r[i].theta[j] - b.r[i].theta[j]));
-                dif_max[4 + j] =
-                    fmax(dif_max[4 + j], fabs(a.r[i].omega[j] - b.r[i].omega[j]));
+                dif_max[j] =
+                    fmax(dif_max[j], fabs(a.r[i].theta[j] - b.r[i].theta[j]));
+                dif_max[4 + j] = fmax(dif_max[4 + j],
+                                      fabs(a.r[i].omega[j] - b.r[i].omega[j]));
             }
         }
         for (j = 0; j < 8; ++j) {

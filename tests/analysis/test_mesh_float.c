@@ -39,7 +39,8 @@ START_TEST(float_core_tracks_double_with_every_feature)
     ck_assert_int_eq(gear_model_set_mesh(&m, &g), GEAR_OK);
     ck_assert_int_eq(m.mesh.events, 1);
     gear_model_set_torques(&m, 35.0f, 0.0f);
-    ck_assert_int_eq(gear_state_init(&s, &m, GEAR_START_REST, 0.0, 0.0, 0.0), GEAR_OK);
+    ck_assert_int_eq(gear_state_init(&s, &m, GEAR_START_REST, 0.0, 0.0, 0.0),
+                     GEAR_OK);
     ck_assert_int_eq(gear_rk4_init(&rk, &m, &s, 1e-4 / 67.0, 0.0), GEAR_OK);
     for (n = 0; n < 6700; ++n) {
         gear_rk4_step(&rk);

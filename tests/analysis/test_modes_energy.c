@@ -32,7 +32,10 @@ static void load(const char *file, const char *const *set, size_t n_set)
     ck_assert_msg(gear_run_prepare(&R, &C, msg) == 0, "%s", msg);
 }
 
-static void unload(void) { gear_case_free(&C); }
+static void unload(void)
+{
+    gear_case_free(&C);
+}
 
 START_TEST(table1_modes)
 {
@@ -77,7 +80,8 @@ START_TEST(mesh_oscillator_by_hand)
     z = c / (2.0 * wn);
     ck_assert_int_eq(gear_modes_compute(&C.p, &md), 0);
     ck_assert_int_eq(md.n_modes, 1);
-    ck_assert_double_eq_tol(md.mode[0].f_natural_hz, wn / (2.0 * M_PI), 1e-9 * wn);
+    ck_assert_double_eq_tol(md.mode[0].f_natural_hz, wn / (2.0 * M_PI),
+                            1e-9 * wn);
     ck_assert_double_eq_tol(md.mode[0].zeta, z, 1e-9);
     ck_assert_double_eq_tol(md.mode[0].f_damped_hz,
                             wn * sqrt(1.0 - z * z) / (2.0 * M_PI), 1e-9 * wn);
@@ -105,10 +109,12 @@ START_TEST(cli_modes_and_mesh_frequency)
     run_gearc("--modes examples/table1.params --set zp=20 --rpm 3000", out,
               sizeof out);
     ck_assert_msg(strstr(out, "52.0999") && strstr(out, "79.3506") &&
-                      strstr(out, "2758.18"), "%s", out);
+                      strstr(out, "2758.18"),
+                  "%s", out);
     ck_assert_msg(strstr(out, "at 3000 rpm: f_mesh = 1000 Hz"), "%s", out);
     /* f_mesh = 2758.18 Hz at 60 * 2758.18 / 20 = 8274.5 rpm */
-    ck_assert_msg(strstr(out, "f_mesh = mode 3 (2758.18 Hz) at 8274.5"), "%s", out);
+    ck_assert_msg(strstr(out, "f_mesh = mode 3 (2758.18 Hz) at 8274.5"), "%s",
+                  out);
     ck_assert_msg(strstr(out, "stability limit h_max = 0.00016"), "%s", out);
 }
 END_TEST
@@ -125,7 +131,8 @@ START_TEST(table1_energy_residual)
     {
         gear_rk4 rk;
         uint64_t n;
-        ck_assert_int_eq(gear_rk4_init(&rk, &R.model, &R.s0, R.h, 0.0), GEAR_OK);
+        ck_assert_int_eq(gear_rk4_init(&rk, &R.model, &R.s0, R.h, 0.0),
+                         GEAR_OK);
         for (n = 0; n < (uint64_t)e.steps; ++n) {
             gear_rk4_step(&rk);
         }
@@ -150,7 +157,8 @@ START_TEST(energy_with_corners_and_load)
     fputs("Im = 0.0012\nIp = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 163.33\n"
           "qc = 0.06\nkmb = 485303730.0\nqmb = 9429.55\nrp = 0.015\nrg = 0.03\n"
           "fc = 500\nTout = 3\nt_end = 0.03\n"
-          "Tin_profile = pwl 0 0 0.002 35 0.02 35 0.021 -10\n", f);
+          "Tin_profile = pwl 0 0 0.002 35 0.02 35 0.021 -10\n",
+          f);
     fclose(f);
     ck_assert_msg(gear_case_load(&C, path, NULL, 0, msg) == 0, "%s", msg);
     ck_assert_msg(gear_run_prepare(&R, &C, msg) == 0, "%s", msg);

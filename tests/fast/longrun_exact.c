@@ -28,8 +28,10 @@ int main(int argc, char **argv)
         return 1;
     }
     gear_model_set_torques(&m, GEAR_R(35.0), GEAR_R(70.0));
-    if (gear_state_init(&s, &m, GEAR_START_STEADY, omega0, 0.0, 0.0) != GEAR_OK ||
-        gear_discrete_init(&ds, &m, &s, h, 0.0, GEAR_DISCRETE_EXACT) != GEAR_OK) {
+    if (gear_state_init(&s, &m, GEAR_START_STEADY, omega0, 0.0, 0.0) !=
+            GEAR_OK ||
+        gear_discrete_init(&ds, &m, &s, h, 0.0, GEAR_DISCRETE_EXACT) !=
+            GEAR_OK) {
         return 1;
     }
     for (sec = 0; sec <= (unsigned long)seconds; ++sec) {

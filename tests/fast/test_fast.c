@@ -31,7 +31,10 @@ typedef enum run_kind { RUN_STAGEWISE, RUN_PROPAGATOR, RUN_EXACT } run_kind;
 
 static gear_params P;
 
-static void setup(void) { gear_params_table1(&P); }
+static void setup(void)
+{
+    gear_params_table1(&P);
+}
 
 /* Rows of absolute angles and rates (theta1..4, omega1..4). */
 typedef struct rows {
@@ -60,8 +63,9 @@ static void simulate(run_kind kind, const gear_profile *tin,
         ck_assert_int_eq(gear_rk4_init(&rk, &m, &s, h, 0.0), GEAR_OK);
     } else {
         ck_assert_int_eq(gear_discrete_init(&ds, &m, &s, h, 0.0,
-                                            kind == RUN_EXACT ? GEAR_DISCRETE_EXACT
-                                                              : GEAR_DISCRETE_RK4),
+                                            kind == RUN_EXACT
+                                                ? GEAR_DISCRETE_EXACT
+                                                : GEAR_DISCRETE_RK4),
                          GEAR_OK);
     }
     out->n = n;
@@ -135,9 +139,10 @@ static double prop_vs_stagewise(const char *name, unsigned per_row)
     simulate(RUN_STAGEWISE, &tin, &tout, 1e-4 / per_row, per_row, r.n, &a);
     simulate(RUN_PROPAGATOR, &tin, &tout, 1e-4 / per_row, per_row, r.n, &b);
     {
-        const double e = norm_err((const double(*)[8])b.x, (const double(*)[8])a.x, r.n);
-        fprintf(stderr, "%s, h = 1e-4/%u: propagator vs stage-wise %.3g\n", name,
-                per_row, e);
+        const double e =
+            norm_err((const double(*)[8])b.x, (const double(*)[8])a.x, r.n);
+        fprintf(stderr, "%s, h = 1e-4/%u: propagator vs stage-wise %.3g\n",
+                name, per_row, e);
         return e;
     }
 }
@@ -168,7 +173,8 @@ static double exact_vs_reference(const char *name)
     load_ref(name, &r, &tin, &tout);
     simulate(RUN_EXACT, &tin, &tout, 1e-4, 1, r.n, &a);
     {
-        const double e = norm_err((const double(*)[8])a.x, (const double(*)[8])r.x, r.n);
+        const double e =
+            norm_err((const double(*)[8])a.x, (const double(*)[8])r.x, r.n);
         fprintf(stderr, "%s: exact at 1e-4 s vs reference %.3g\n", name, e);
         return e;
     }
@@ -206,7 +212,8 @@ START_TEST(exact_splits_at_corners)
     simulate(RUN_EXACT, &tin, &tout, 1e-4, 1, 301, &a);
     simulate(RUN_EXACT, &tin, &tout, 1e-5, 10, 301, &b);
     e = norm_err((const double(*)[8])a.x, (const double(*)[8])b.x, 301);
-    fprintf(stderr, "corners inside steps: exact 1e-4 (split) vs 1e-5 %.3g\n", e);
+    fprintf(stderr, "corners inside steps: exact 1e-4 (split) vs 1e-5 %.3g\n",
+            e);
     ck_assert_msg(e <= 1e-11, "split corners: %g", e);
 }
 END_TEST
@@ -233,9 +240,8 @@ static void load_matrix_data(void)
     N_REF = 0;
     while (N_REF < sizeof REF / sizeof REF[0] && fgets(line, sizeof line, f)) {
         ref_entry *e = &REF[N_REF];
-        if (line[0] != '#' &&
-            sscanf(line, "%15s %lf %d %d %lf", e->name, &e->h, &e->i, &e->j,
-                   &e->v) == 5) {
+        if (line[0] != '#' && sscanf(line, "%15s %lf %d %d %lf", e->name, &e->h,
+                                     &e->i, &e->j, &e->v) == 5) {
             ++N_REF;
         }
     }
@@ -299,16 +305,18 @@ START_TEST(phi_matches_scipy)
         /* The ramp and curvature terms of the constant input (column 3) are
          * never used (it has none); Gamma2's has a cancellation. */
         e = fmax(entry_error("Gamma0_ld", steps[k], &m.G0[0][0], 3, 0.0),
-                 fmax(entry_error_cols("Gamma1_ld", steps[k], &m.G1[0][0], 3, 0.0, 2),
-                      entry_error_cols("Gamma2_ld", steps[k], &m.G2[0][0], 3, 0.0, 2)));
+                 fmax(entry_error_cols("Gamma1_ld", steps[k], &m.G1[0][0], 3,
+                                       0.0, 2),
+                      entry_error_cols("Gamma2_ld", steps[k], &m.G2[0][0], 3,
+                                       0.0, 2)));
         ck_assert_msg(e <= 1e-12, "h %g: Gammas vs 80-bit %g", steps[k], e);
         e = fmax(entry_error("Gamma0", steps[k], &m.G0[0][0], 3, 0.0),
                  fmax(entry_error("Gamma1", steps[k], &m.G1[0][0], 3, 0.0),
                       entry_error("Gamma2", steps[k], &m.G2[0][0], 3, 0.0)));
         ck_assert_msg(e <= 1e-11, "h %g: Gammas vs scipy %g", steps[k], e);
-        ck_assert_int_eq(gear_discrete_matrices_compute(&r, &P, steps[k],
-                                                        GEAR_DISCRETE_RK4),
-                         GEAR_OK);
+        ck_assert_int_eq(
+            gear_discrete_matrices_compute(&r, &P, steps[k], GEAR_DISCRETE_RK4),
+            GEAR_OK);
         e = entry_error("R", steps[k], &r.Fm[0][0], 8, 1.0);
         ck_assert_msg(e <= 1e-12, "h %g: R vs numpy %g", steps[k], e);
     }
@@ -332,10 +340,12 @@ START_TEST(exact_semigroup_and_stability)
     gear_discrete_matrices m1, m2;
     double sq[8][8], phi[8][8], e;
     int i, j, k;
-    ck_assert_int_eq(gear_discrete_matrices_compute(&m1, &P, 1e-4,
-                                                    GEAR_DISCRETE_EXACT), GEAR_OK);
-    ck_assert_int_eq(gear_discrete_matrices_compute(&m2, &P, 2e-4,
-                                                    GEAR_DISCRETE_EXACT), GEAR_OK);
+    ck_assert_int_eq(
+        gear_discrete_matrices_compute(&m1, &P, 1e-4, GEAR_DISCRETE_EXACT),
+        GEAR_OK);
+    ck_assert_int_eq(
+        gear_discrete_matrices_compute(&m2, &P, 2e-4, GEAR_DISCRETE_EXACT),
+        GEAR_OK);
     for (i = 0; i < 8; ++i) {
         for (j = 0; j < 8; ++j) {
             phi[i][j] = m1.Fm[i][j] + (i == j);
@@ -357,20 +367,22 @@ START_TEST(exact_semigroup_and_stability)
         static const double hs[] = {1e-6, 1e-4, 1e-2, 1.0, 100.0};
         gear_model mod;
         for (k = 0; k < 5; ++k) {
-            ck_assert_int_eq(gear_discrete_matrices_compute(&m1, &P, hs[k],
-                                                            GEAR_DISCRETE_EXACT),
+            ck_assert_int_eq(gear_discrete_matrices_compute(
+                                 &m1, &P, hs[k], GEAR_DISCRETE_EXACT),
                              GEAR_OK);
             ck_assert_msg(gear_discrete_spectral_radius(&m1) < 1.0, "h %g: %g",
                           hs[k], gear_discrete_spectral_radius(&m1));
         }
         gear_model_init(&mod, &P);
-        gear_discrete_matrices_compute(&m1, &P, 0.99 * mod.h_max, GEAR_DISCRETE_RK4);
+        gear_discrete_matrices_compute(&m1, &P, 0.99 * mod.h_max,
+                                       GEAR_DISCRETE_RK4);
         ck_assert(gear_discrete_spectral_radius(&m1) < 1.0);
-        gear_discrete_matrices_compute(&m1, &P, 1.01 * mod.h_max, GEAR_DISCRETE_RK4);
+        gear_discrete_matrices_compute(&m1, &P, 1.01 * mod.h_max,
+                                       GEAR_DISCRETE_RK4);
         ck_assert(gear_discrete_spectral_radius(&m1) > 1.0);
-        ck_assert_double_eq_tol(gear_discrete_spectral_radius(&m1),
-                                gear_rk4_amplification_radius(&P, 1.01 * mod.h_max),
-                                1e-9);
+        ck_assert_double_eq_tol(
+            gear_discrete_spectral_radius(&m1),
+            gear_rk4_amplification_radius(&P, 1.01 * mod.h_max), 1e-9);
     }
 }
 END_TEST
@@ -386,25 +398,29 @@ START_TEST(init_errors_and_large_steps)
     ck_assert_int_eq(gear_model_is_linear(&m), 1);
     gear_model_set_torques(&m, 35.0, 70.0);
     gear_state_init(&s, &m, GEAR_START_REST, 0.0, 0.0, 0.0);
-    ck_assert_int_eq(gear_discrete_init(&ds, &m, &s, 1.01 * m.h_max, 0.0,
-                                        GEAR_DISCRETE_RK4),
-                     GEAR_ERR_UNSTABLE_STEP);
-    ck_assert_int_eq(gear_discrete_init(&ds, &m, &s, 0.0, 0.0, GEAR_DISCRETE_EXACT),
-                     GEAR_ERR_STEP);
-    ck_assert_int_eq(gear_discrete_init(&ds, &m, &s, 1e-3, 0.0,
-                                        (gear_discrete_kind)7),
-                     GEAR_ERR_RANGE);
-    ck_assert_int_eq(gear_discrete_init(NULL, &m, &s, 1e-3, 0.0, GEAR_DISCRETE_EXACT),
-                     GEAR_ERR_NULL);
+    ck_assert_int_eq(
+        gear_discrete_init(&ds, &m, &s, 1.01 * m.h_max, 0.0, GEAR_DISCRETE_RK4),
+        GEAR_ERR_UNSTABLE_STEP);
+    ck_assert_int_eq(
+        gear_discrete_init(&ds, &m, &s, 0.0, 0.0, GEAR_DISCRETE_EXACT),
+        GEAR_ERR_STEP);
+    ck_assert_int_eq(
+        gear_discrete_init(&ds, &m, &s, 1e-3, 0.0, (gear_discrete_kind)7),
+        GEAR_ERR_RANGE);
+    ck_assert_int_eq(
+        gear_discrete_init(NULL, &m, &s, 1e-3, 0.0, GEAR_DISCRETE_EXACT),
+        GEAR_ERR_NULL);
     /* Exact steps of 0.5 s (4e4 times the mesh mode's period) from rest
      * under balancing torques: the vibration decays to the static state. */
-    ck_assert_int_eq(gear_discrete_init(&ds, &m, &s, 0.5, 0.0, GEAR_DISCRETE_EXACT),
-                     GEAR_OK);
+    ck_assert_int_eq(
+        gear_discrete_init(&ds, &m, &s, 0.5, 0.0, GEAR_DISCRETE_EXACT),
+        GEAR_OK);
     for (k = 0; k < 20; ++k) {
         gear_discrete_step(&ds);
     }
     ck_assert(gear_state_finite(&ds.s));
-    ck_assert_int_eq(gear_steady_deflections(&P, 35.0, 70.0, &s1, &d, &s2), GEAR_OK);
+    ck_assert_int_eq(gear_steady_deflections(&P, 35.0, 70.0, &s1, &d, &s2),
+                     GEAR_OK);
     ck_assert_double_eq_tol(ds.s.x[GEAR_X_D], d, 1e-9 * fabs(d));
     ck_assert_double_eq_tol(ds.s.x[GEAR_X_S1], s1, 1e-9 * fabs(s1));
     ck_assert_double_eq_tol(gear_discrete_time(&ds), 10.0, 1e-12);
@@ -424,10 +440,13 @@ START_TEST(tick_and_matrices_roundtrip)
     gear_model_set_torques(&m, 35.0, 4.0);
     gear_state_init(&s, &m, GEAR_START_REST, 50.0, 1.0, 0.0);
     gear_discrete_matrices_compute(&mats, &P, 1e-4, GEAR_DISCRETE_EXACT);
-    ck_assert_int_eq(gear_discrete_init(&a, &m, &s, 1e-4, 0.0, GEAR_DISCRETE_EXACT),
+    ck_assert_int_eq(
+        gear_discrete_init(&a, &m, &s, 1e-4, 0.0, GEAR_DISCRETE_EXACT),
+        GEAR_OK);
+    ck_assert_int_eq(gear_discrete_init_matrices(&b, &m, &s, &mats, 0.0),
                      GEAR_OK);
-    ck_assert_int_eq(gear_discrete_init_matrices(&b, &m, &s, &mats, 0.0), GEAR_OK);
-    ck_assert_int_eq(gear_discrete_init_matrices(&c, &m, &s, &mats, 0.0), GEAR_OK);
+    ck_assert_int_eq(gear_discrete_init_matrices(&c, &m, &s, &mats, 0.0),
+                     GEAR_OK);
     for (k = 0; k < 1000; ++k) {
         gear_discrete_step(&a);
         gear_discrete_step(&b);
@@ -457,11 +476,13 @@ START_TEST(sine_hold_is_fourth_order)
     simulate(RUN_EXACT, &tin, &tout, 1e-4 / 32, 32, 201, &ref);
     e1 = norm_err((const double(*)[8])r1.x, (const double(*)[8])ref.x, 201);
     e2 = norm_err((const double(*)[8])r2.x, (const double(*)[8])ref.x, 201);
-    ck_assert_msg(e1 / e2 > 12.0 && e1 / e2 < 20.0, "ratio %g (%g, %g)", e1 / e2,
-                  e1, e2);
+    ck_assert_msg(e1 / e2 > 12.0 && e1 / e2 < 20.0, "ratio %g (%g, %g)",
+                  e1 / e2, e1, e2);
     ck_assert_msg(e1 <= 1e-7, "sine hold error at 1e-4 s: %g", e1);
-    fprintf(stderr, "sine 300 Hz: hold error %.3g at h = 1e-4 s, %.3g at 5e-5 s "
-                    "(ratio %.2f)\n", e1, e2, e1 / e2);
+    fprintf(stderr,
+            "sine 300 Hz: hold error %.3g at h = 1e-4 s, %.3g at 5e-5 s "
+            "(ratio %.2f)\n",
+            e1, e2, e1 / e2);
 }
 END_TEST
 
@@ -535,18 +556,21 @@ START_TEST(cli_exact_and_rk4)
         ck_assert_int_eq((int)a.n, (int)ref.n);
         e = norm_err((const double(*)[8])a.x, (const double(*)[8])ref.x, ref.n);
         ck_assert_msg(e <= 1e-11, "%s: gearc exact %g", cases[k], e);
-        snprintf(args, sizeof args, "--batch %s/%s.params --solver rk4 -o rk4.csv",
-                 GEAR_TEST_DATA, cases[k]);
-        ck_assert_int_eq(gearc(args), 0);
         snprintf(args, sizeof args,
-                 "--batch %s/%s.params --solver rk4-stagewise -o sw.csv --summary",
-                 GEAR_TEST_DATA, cases[k]);
+                 "--batch %s/%s.params --solver rk4 -o rk4.csv", GEAR_TEST_DATA,
+                 cases[k]);
+        ck_assert_int_eq(gearc(args), 0);
+        snprintf(
+            args, sizeof args,
+            "--batch %s/%s.params --solver rk4-stagewise -o sw.csv --summary",
+            GEAR_TEST_DATA, cases[k]);
         ck_assert_int_eq(gearc(args), 0);
         ck_assert_ptr_nonnull(strstr(slurp("err.txt"), "stage-wise"));
         load_csv("rk4.csv", &a);
         load_csv("sw.csv", &b);
         e = norm_err((const double(*)[8])a.x, (const double(*)[8])b.x, b.n);
-        ck_assert_msg(e <= 1e-13, "%s: gearc rk4 vs rk4-stagewise %g", cases[k], e);
+        ck_assert_msg(e <= 1e-13, "%s: gearc rk4 vs rk4-stagewise %g", cases[k],
+                      e);
     }
     /* exact accepts a step above RK4's limit (it is stable at any step). */
     snprintf(args, sizeof args,
@@ -555,7 +579,8 @@ START_TEST(cli_exact_and_rk4)
              GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args), 0);
     ck_assert_ptr_nonnull(strstr(slurp("err.txt"), "exact"));
-    snprintf(args, sizeof args, "--batch %s/seed.params --dt 1e-3 --output-dt 1e-3",
+    snprintf(args, sizeof args,
+             "--batch %s/seed.params --dt 1e-3 --output-dt 1e-3",
              GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args), 2);
 }
@@ -569,7 +594,8 @@ START_TEST(cli_check_prints_radii)
     ck_assert_int_eq(gearc(args), 0);
     out = slurp("out.txt");
     ck_assert_ptr_nonnull(strstr(out, "spectral radius of Phi = e^{hA}"));
-    ck_assert_ptr_nonnull(strstr(out, "spectral radius of R (vibration block)"));
+    ck_assert_ptr_nonnull(
+        strstr(out, "spectral radius of R (vibration block)"));
     ck_assert_ptr_nonnull(strstr(out, "linear model: yes"));
 }
 END_TEST
@@ -620,10 +646,11 @@ START_TEST(cli_export_discrete)
     snprintf(args, sizeof args, "--export-discrete %s/seed.params --tick-us 0",
              GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args), 2);
-    snprintf(args, sizeof args, "--export-discrete %s/seed.params --tick-us 1ms",
-             GEAR_TEST_DATA);
+    snprintf(args, sizeof args,
+             "--export-discrete %s/seed.params --tick-us 1ms", GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args), 2);
-    snprintf(args, sizeof args, "--export-discrete %s/seed.params", GEAR_TEST_DATA);
+    snprintf(args, sizeof args, "--export-discrete %s/seed.params",
+             GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args), 2);
 }
 END_TEST

@@ -45,10 +45,10 @@ static double run(const char *name, int exact, int against_stagewise)
     gear_state_init(&s, &m, GEAR_START_REST, 0.0, 0.0, 0.0);
     per_row = exact ? 1u : (unsigned)lround(1e-4 / gear_auto_step(&m, 1e-4));
     h = 1e-4 / per_row;
-    ck_assert_int_eq(gear_discrete_init(&ds, &m, &s, h, 0.0,
-                                        exact ? GEAR_DISCRETE_EXACT
-                                              : GEAR_DISCRETE_RK4),
-                     GEAR_OK);
+    ck_assert_int_eq(
+        gear_discrete_init(&ds, &m, &s, h, 0.0,
+                           exact ? GEAR_DISCRETE_EXACT : GEAR_DISCRETE_RK4),
+        GEAR_OK);
     ck_assert_int_eq(gear_rk4_init(&rk, &m, &s, h, 0.0), GEAR_OK);
     for (k = 0; k < r.n; ++k) {
         double th[4], om[4], th2[4], om2[4];
@@ -95,8 +95,10 @@ END_TEST
 START_TEST(float_propagator_matches_stagewise)
 {
     const double e1 = run("seed", 0, 1), e2 = run("start_reverse", 0, 1);
-    fprintf(stderr, "float propagator vs stage-wise: seed %.3g, start_reverse "
-                    "%.3g\n", e1, e2);
+    fprintf(stderr,
+            "float propagator vs stage-wise: seed %.3g, start_reverse "
+            "%.3g\n",
+            e1, e2);
     ck_assert_msg(e1 <= FLOAT_TOL, "seed float propagator %g", e1);
     ck_assert_msg(e2 <= FLOAT_TOL, "start_reverse float propagator %g", e2);
 }

@@ -67,13 +67,17 @@ START_TEST(exact_float_tracks_double_at_3000rpm)
     run(LONGRUN_RK4_DOUBLE, &rk4);
     ck_assert_double_eq_tol(dbl.th[ROWS - 1][0], 6000.0 * M_PI, 1e-7);
     compare(&flt, &dbl, &angle, &defl);
-    fprintf(stderr, "exact float vs double: mesh deflection %.3g rel, angles "
-                    "%.3g rad\n", defl, angle);
+    fprintf(stderr,
+            "exact float vs double: mesh deflection %.3g rel, angles "
+            "%.3g rad\n",
+            defl, angle);
     ck_assert_msg(defl <= 1e-5, "mesh deflection rel. error %g", defl);
     ck_assert_msg(angle <= 1e-4, "angle error %g rad", angle);
     compare(&dbl, &rk4, &angle, &defl);
-    fprintf(stderr, "exact vs stage-wise RK4 (double): mesh deflection %.3g "
-                    "rel, angles %.3g rad\n", defl, angle);
+    fprintf(stderr,
+            "exact vs stage-wise RK4 (double): mesh deflection %.3g "
+            "rel, angles %.3g rad\n",
+            defl, angle);
     ck_assert_msg(defl <= 1e-9, "exact vs rk4 mesh deflection %g", defl);
     ck_assert_msg(angle <= 1e-6, "exact vs rk4 angle %g rad", angle);
 }

@@ -119,7 +119,8 @@ START_TEST(arkode_rtol_1e10_within_1e8_of_exact)
     gear_stats st;
     double e;
     load_ref(cases[_i]);
-    ck_assert_msg(run(cases[_i], gear_solve_arkode, set, 1, &got, &st, msg) == 0,
+    ck_assert_msg(run(cases[_i], gear_solve_arkode, set, 1, &got, &st, msg) ==
+                      0,
                   "%s", msg);
     e = nerr(&got, &ref);
     printf("arkode rtol 1e-10 %s: normalised error %.3e (%ld steps, %ld RHS)\n",
@@ -136,7 +137,8 @@ START_TEST(arkode_default_tolerances)
     gear_stats st;
     double e;
     load_ref(cases[_i]);
-    ck_assert_msg(run(cases[_i], gear_solve_arkode, NULL, 0, &got, &st, msg) == 0,
+    ck_assert_msg(run(cases[_i], gear_solve_arkode, NULL, 0, &got, &st, msg) ==
+                      0,
                   "%s", msg);
     e = nerr(&got, &ref);
     printf("arkode defaults %s: normalised error %.3e\n", cases[_i], e);
@@ -152,9 +154,9 @@ START_TEST(arkode_implicit_rtol_1e8_within_1e6_of_exact)
     gear_stats st;
     double e;
     load_ref(cases[_i]);
-    ck_assert_msg(run(cases[_i], gear_solve_arkode_implicit, set, 1, &got, &st,
-                      msg) == 0,
-                  "%s", msg);
+    ck_assert_msg(
+        run(cases[_i], gear_solve_arkode_implicit, set, 1, &got, &st, msg) == 0,
+        "%s", msg);
     e = nerr(&got, &ref);
     printf("arkode-implicit rtol 1e-8 %s: normalised error %.3e (%ld steps, "
            "%ld Newton iterations)\n",
@@ -172,10 +174,12 @@ static void rk4_pair(const char *name, const char *const *set, size_t n_set)
     char msg[GEAR_CASE_MSG];
     gear_stats st_core, st_ark;
     double e;
-    ck_assert_msg(run(name, gear_solve_rk4, set, n_set, &other, &st_core, msg) == 0,
-                  "%s", msg);
-    ck_assert_msg(run(name, gear_solve_arkode_rk4, set, n_set, &got, &st_ark, msg) == 0,
-                  "%s", msg);
+    ck_assert_msg(
+        run(name, gear_solve_rk4, set, n_set, &other, &st_core, msg) == 0, "%s",
+        msg);
+    ck_assert_msg(
+        run(name, gear_solve_arkode_rk4, set, n_set, &got, &st_ark, msg) == 0,
+        "%s", msg);
     e = nerr(&got, &other);
     printf("arkode-rk4 vs rk4 %s%s%s: normalised difference %.3e (%ld steps)\n",
            name, n_set ? " " : "", n_set ? set[0] : "", e, st_ark.steps);
@@ -202,8 +206,7 @@ END_TEST
  * load ramp, none at a multiple of the step. */
 static const char *const off_grid[] = {
     "Tin_profile=pwl 0 10 0.00123457 35 0.004321 35 0.004321 -20 0.0066 -20",
-    "Tout_profile=pwl 0 0 0.0029 0 0.0051 8",
-    "t_end=0.01"};
+    "Tout_profile=pwl 0 0 0.0029 0 0.0051 8", "t_end=0.01"};
 
 START_TEST(corners_off_grid)
 {
@@ -216,14 +219,16 @@ START_TEST(corners_off_grid)
     double e;
     rk4_pair("seed", off_grid, 3);
     /* rk4 at dt = 1e-7 (error ~1e-15) stands in for the exact solution */
-    ck_assert_msg(run("seed", gear_solve_rk4, fine, 4, &ref, &st, msg) == 0, "%s", msg);
+    ck_assert_msg(run("seed", gear_solve_rk4, fine, 4, &ref, &st, msg) == 0,
+                  "%s", msg);
     ck_assert_msg(run("seed", gear_solve_arkode, tight, 4, &got, &st, msg) == 0,
                   "%s", msg);
     e = nerr(&got, &ref);
-    printf("arkode rtol 1e-10, corners off grid: %.3e against rk4 dt 1e-7\n", e);
+    printf("arkode rtol 1e-10, corners off grid: %.3e against rk4 dt 1e-7\n",
+           e);
     ck_assert_msg(e <= 1e-8, "%.3e", e);
-    ck_assert_msg(run("seed", gear_solve_arkode_implicit, off_grid, 3, &got, &st,
-                      msg) == 0,
+    ck_assert_msg(run("seed", gear_solve_arkode_implicit, off_grid, 3, &got,
+                      &st, msg) == 0,
                   "%s", msg);
     e = nerr(&got, &ref);
     printf("arkode-implicit rtol 1e-8, corners off grid: %.3e\n", e);
@@ -241,17 +246,18 @@ START_TEST(stiff_mesh_implicit_is_cheap)
     char msg[GEAR_CASE_MSG];
     gear_stats st_erk, st_dirk;
     double e;
-    ck_assert_msg(run("seed", gear_solve_arkode, set, 4, &other, &st_erk, msg) == 0,
-                  "%s", msg);
-    ck_assert_msg(run("seed", gear_solve_arkode_implicit, set, 4, &got, &st_dirk,
-                      msg) == 0,
+    ck_assert_msg(
+        run("seed", gear_solve_arkode, set, 4, &other, &st_erk, msg) == 0, "%s",
+        msg);
+    ck_assert_msg(run("seed", gear_solve_arkode_implicit, set, 4, &got,
+                      &st_dirk, msg) == 0,
                   "%s", msg);
     e = nerr(&got, &other);
     printf("stiff mesh: implicit vs explicit %.3e; steps %ld vs %ld\n", e,
            st_dirk.steps, st_erk.steps);
     ck_assert_msg(e <= 1e-6, "%.3e", e);
-    ck_assert_msg(st_dirk.steps * 20 < st_erk.steps, "%ld vs %ld", st_dirk.steps,
-                  st_erk.steps);
+    ck_assert_msg(st_dirk.steps * 20 < st_erk.steps, "%ld vs %ld",
+                  st_dirk.steps, st_erk.steps);
 }
 END_TEST
 
@@ -287,12 +293,14 @@ static int gearc(const char *args, char *out, size_t out_len, char *err,
     f = fopen(path, "r");
     n = f ? fread(out, 1, out_len - 1, f) : 0;
     out[n] = '\0';
-    if (f) fclose(f);
+    if (f)
+        fclose(f);
     snprintf(path, sizeof path, "%s/err.txt", dir);
     f = fopen(path, "r");
     n = f ? fread(err, 1, err_len - 1, f) : 0;
     err[n] = '\0';
-    if (f) fclose(f);
+    if (f)
+        fclose(f);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -310,32 +318,42 @@ START_TEST(cli_solvers_and_summary)
     static char out[1 << 20];
     char err[8192], args[1024];
     /* arkode: same grid and columns as rk4, ARKode counters in --summary */
-    snprintf(args, sizeof args, "--batch %s/seed.params --solver arkode --rtol 1e-10 "
-             "--summary", GEAR_TEST_DATA);
+    snprintf(args, sizeof args,
+             "--batch %s/seed.params --solver arkode --rtol 1e-10 "
+             "--summary",
+             GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
-    ck_assert(strncmp(out, "t,theta1,theta2,theta3,theta4,omega1,omega2,omega3,"
-                           "omega4,mesh_deflection,mesh_force\n", 85) == 0);
+    ck_assert(strncmp(out,
+                      "t,theta1,theta2,theta3,theta4,omega1,omega2,omega3,"
+                      "omega4,mesh_deflection,mesh_force\n",
+                      85) == 0);
     ck_assert_int_eq(count_lines(out), 502);
     ck_assert_ptr_nonnull(strstr(out, "\n0.0003,"));
     ck_assert_ptr_nonnull(strstr(out, "\n0.05,"));
-    ck_assert_msg(strstr(err, "solver: arkode: ERKStep VERNER_8_5_6, rtol 1e-10") != NULL,
-                  "%s", err);
+    ck_assert_msg(
+        strstr(err, "solver: arkode: ERKStep VERNER_8_5_6, rtol 1e-10") != NULL,
+        "%s", err);
     ck_assert_msg(strstr(err, "rhs evaluations: ") != NULL, "%s", err);
     ck_assert_msg(strstr(err, "error-test failures: ") != NULL, "%s", err);
     /* arkode-implicit: Newton iterations and linear solves */
-    snprintf(args, sizeof args, "--batch %s/start_reverse.params --solver "
-             "arkode-implicit --summary", GEAR_TEST_DATA);
+    snprintf(args, sizeof args,
+             "--batch %s/start_reverse.params --solver "
+             "arkode-implicit --summary",
+             GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
     ck_assert_int_eq(count_lines(out), 302);
     ck_assert_msg(strstr(err, "newton iterations: ") != NULL &&
                       strstr(err, "newton iterations: 0 ") == NULL,
                   "%s", err);
     /* solver = NAME in the file (here through --set) */
-    snprintf(args, sizeof args, "--batch %s/seed.params --set solver=arkode-rk4 "
-             "--t-end 0.001 --summary", GEAR_TEST_DATA);
+    snprintf(args, sizeof args,
+             "--batch %s/seed.params --set solver=arkode-rk4 "
+             "--t-end 0.001 --summary",
+             GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
     ck_assert_int_eq(count_lines(out), 12);
-    ck_assert_msg(strstr(err, "arkode-rk4: ERKStep, classic RK4") != NULL, "%s", err);
+    ck_assert_msg(strstr(err, "arkode-rk4: ERKStep, classic RK4") != NULL, "%s",
+                  err);
     ck_assert_msg(strstr(err, "steps: 590 ") != NULL, "%s", err);
     /* --help says how atol is scaled */
     ck_assert_int_eq(gearc("--help", out, sizeof out, err, sizeof err), 0);
@@ -348,19 +366,24 @@ START_TEST(cli_arkode_failure_exit_1_no_file)
     static char out[1 << 16];
     char err[8192], args[1024];
     /* kmb = 1e24 N/m: an explicit method needs ~1e7 steps per output row */
-    snprintf(args, sizeof args, "--batch %s/seed.params --solver arkode "
-             "--set kmb=1e24 -o result.csv", GEAR_TEST_DATA);
+    snprintf(args, sizeof args,
+             "--batch %s/seed.params --solver arkode "
+             "--set kmb=1e24 -o result.csv",
+             GEAR_TEST_DATA);
     ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 1);
     ck_assert_msg(strstr(err, "gearc: arkode: ARKode Evolve failed with "
                               "ARK_TOO_MUCH_WORK (flag -1) at t = ") != NULL,
                   "%s", err);
-    ck_assert_msg(strstr(err, "try --solver arkode-implicit") != NULL, "%s", err);
+    ck_assert_msg(strstr(err, "try --solver arkode-implicit") != NULL, "%s",
+                  err);
     ck_assert_str_eq(out, "");
     /* no output file, no temporary left beside it */
     {
         char cmd[600];
-        snprintf(cmd, sizeof cmd, "test -z \"$(ls '%s' | grep -v -e '^out.txt$' "
-                 "-e '^err.txt$')\"", dir);
+        snprintf(cmd, sizeof cmd,
+                 "test -z \"$(ls '%s' | grep -v -e '^out.txt$' "
+                 "-e '^err.txt$')\"",
+                 dir);
         ck_assert_int_eq(system(cmd), 0);
     }
 }

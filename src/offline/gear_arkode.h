@@ -33,12 +33,13 @@
 
 #include "gear_run.h"
 
-#define GEAR_ARKODE_RTOL 1e-8         /* default relative tolerance */
-#define GEAR_ARKODE_ATOL 1e-12        /* default absolute tolerance (scaled) */
-#define GEAR_ARKODE_SCALE_D 1e-6      /* atol scale of the mesh deflection, m */
-#define GEAR_ARKODE_SCALE_VD 1e-3     /* atol scale of its rate, m/s */
-#define GEAR_ARKODE_MAX_STEPS 100000L /* internal steps per output interval,   \
-                                       */
+#define GEAR_ARKODE_RTOL 1e-8     /* default relative tolerance */
+#define GEAR_ARKODE_ATOL 1e-12    /* default absolute tolerance (scaled) */
+#define GEAR_ARKODE_SCALE_D 1e-6  /* atol scale of the mesh deflection, m */
+#define GEAR_ARKODE_SCALE_VD 1e-3 /* atol scale of its rate, m/s */
+#define GEAR_ARKODE_MAX_STEPS                                                  \
+    100000L /* internal steps per output interval,                             \
+             */
 #define GEAR_ARKODE_MAX_RATE                                                   \
     1e8 /* or per simulated second if more:                                    \
            beyond, ARK_TOO_MUCH_WORK (exit 1) */

@@ -3,12 +3,13 @@
 #include "gear/gear.h"
 #include "gear_compensated.h"
 #include "gear_mesh_internal.h"
+#include "gear_physics.h"
 
 static const gear_real SIXTH = GEAR_R(0.16666666666666666667);
 
 /* Stage point y = x + c k, written out so it stays in registers. */
-static void stage_point(const gear_real *x, const gear_real *k, gear_real c,
-                        gear_real *y)
+static inline void stage_point(const gear_real *x, const gear_real *k,
+                               gear_real c, gear_real *y)
 {
     y[GEAR_X_TH1] = x[GEAR_X_TH1] + c * k[GEAR_X_TH1];
     y[GEAR_X_S1] = x[GEAR_X_S1] + c * k[GEAR_X_S1];
@@ -50,13 +51,13 @@ void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
     gear_real tin[3], tout[3], p, e;
 
     step_torques(m, t, h, tin, tout);
-    gear_model_deriv(m, s->x, tin[0], tout[0], k1);
+    gear_physics_deriv(m, s->x, tin[0], tout[0], k1);
     stage_point(s->x, k1, hh, y);
-    gear_model_deriv(m, y, tin[1], tout[1], k2);
+    gear_physics_deriv(m, y, tin[1], tout[1], k2);
     stage_point(s->x, k2, hh, y);
-    gear_model_deriv(m, y, tin[1], tout[1], k3);
+    gear_physics_deriv(m, y, tin[1], tout[1], k3);
     stage_point(s->x, k3, h, y);
-    gear_model_deriv(m, y, tin[2], tout[2], k4);
+    gear_physics_deriv(m, y, tin[2], tout[2], k4);
 
     s->x[GEAR_X_S1] += h * GEAR_RK4_AVG(GEAR_X_S1);
     s->x[GEAR_X_D] += h * GEAR_RK4_AVG(GEAR_X_D);
@@ -110,7 +111,8 @@ int gear_rk4_init(gear_rk4 *self, const gear_model *m, const gear_state *s0,
 
 gear_time gear_rk4_time(const gear_rk4 *self)
 {
-    return self->t0 + (gear_time)self->n * (gear_time)self->h;
+    /* n < 2^63: the signed conversion is one instruction on most FPUs. */
+    return self->t0 + (gear_time)(int64_t)self->n * (gear_time)self->h;
 }
 
 void gear_rk4_inputs_changed(gear_rk4 *self)
@@ -121,13 +123,17 @@ void gear_rk4_inputs_changed(gear_rk4 *self)
 void gear_rk4_step(gear_rk4 *self)
 {
     const gear_model *m = self->model;
-    gear_time t = gear_rk4_time(self);
-    const gear_time t_end =
-        self->t0 + (gear_time)(self->n + 1u) * (gear_time)self->h;
+    gear_time t = gear_rk4_time(self), t_end;
     if (m->mesh.events) {
         gear_rk4_step_events(self); /* mesh discontinuities: gear_mesh.c */
         return;
     }
+    if (self->next_corner < (gear_time)0) { /* no corner ahead */
+        gear_rk4_advance(&self->s, m, t, self->h_r, self->h_lo);
+        ++self->n;
+        return;
+    }
+    t_end = self->t0 + (gear_time)(int64_t)(self->n + 1u) * (gear_time)self->h;
     if (self->next_corner > t && self->next_corner < t_end) {
         /* Split at each corner inside the step so no stage straddles one. */
         while (self->next_corner > t && self->next_corner < t_end) {

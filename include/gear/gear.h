@@ -274,6 +274,10 @@ void gear_model_set_torques(gear_model *self, gear_real tin_Nm,
 void gear_model_torques(const gear_model *self, gear_time t, gear_time t_seg,
                         gear_real *tin_Nm, gear_real *tout_Nm);
 
+/* Earliest corner of either torque profile strictly after t, s; -1 when
+ * there is none. */
+gear_time gear_model_next_corner(const gear_model *self, gear_time t);
+
 /* The physics, the only copy of equations (1)-(4): derivatives of the
  * relative state y for given torques. ydot may not alias y. */
 void gear_model_deriv(const gear_model *self, const gear_real *y,

@@ -7,6 +7,7 @@
 
 #include "gear/gear.h"
 #include "gear/gear_discrete.h"
+#include "gear_linalg.h"
 #include "gear_compensated.h"
 
 /* Augmented system: x (8), then the input coefficients of
@@ -52,21 +53,6 @@ int gear_model_is_linear(const gear_model *m)
 }
 
 /* ------------------------------------------------ dense double helpers */
-
-/* C = A B for n x n row-major matrices; C may not alias A or B. */
-static void mat_mul(const double *A, const double *B, double *C, int n)
-{
-    int i, j, k;
-    for (i = 0; i < n; ++i) {
-        for (j = 0; j < n; ++j) {
-            double s = 0.0;
-            for (k = 0; k < n; ++k) {
-                s += A[i * n + k] * B[k * n + j];
-            }
-            C[i * n + j] = s;
-        }
-    }
-}
 
 static double norm1(const double *M, int n)
 {
@@ -151,7 +137,7 @@ static void expm_minus_identity(double *M, int n)
         T[i * n + i] += 1.0;
     }
     for (k = TAYLOR_DEGREE - 1; k >= 2; --k) {
-        mat_mul(M, T, U, n);
+        gear_mat_mul(M, T, U, n);
         for (i = 0; i < n * n; ++i) {
             T[i] = U[i] / (double)k;
         }
@@ -159,9 +145,9 @@ static void expm_minus_identity(double *M, int n)
             T[i * n + i] += 1.0;
         }
     }
-    mat_mul(M, T, U, n);
+    gear_mat_mul(M, T, U, n);
     for (k = 0; k < s; ++k) {
-        mat_mul(U, U, T, n);
+        gear_mat_mul(U, U, T, n);
         for (i = 0; i < n * n; ++i) {
             U[i] = 2.0 * U[i] + T[i];
         }
@@ -235,12 +221,12 @@ static void compute_rk4(gear_discrete_matrices *o, double A[][GEAR_NX],
         T[i] = X[i] / 4.0 + ((i % (GEAR_NX + 1) == 0) ? 1.0 : 0.0);
     }
     for (k = 3; k >= 2; --k) {
-        mat_mul(X, T, U, GEAR_NX);
+        gear_mat_mul(X, T, U, GEAR_NX);
         for (i = 0; i < GEAR_NX * GEAR_NX; ++i) {
             T[i] = U[i] / (double)k + ((i % (GEAR_NX + 1) == 0) ? 1.0 : 0.0);
         }
     }
-    mat_mul(X, T, U, GEAR_NX);
+    gear_mat_mul(X, T, U, GEAR_NX);
     for (i = 0; i < GEAR_NX; ++i) {
         for (j = 0; j < GEAR_NX; ++j) {
             o->Fm[i][j] = U[i * GEAR_NX + j];
@@ -529,18 +515,6 @@ static void sub_step(gear_discrete *self, gear_time t, gear_time len)
     profile_step(self->model, &self->s, &c, self->kind, t);
 }
 
-/* Earliest corner of either profile strictly after t, or -1. */
-static gear_time next_corner(const gear_model *m, gear_time t)
-{
-    gear_time a, b;
-    const int ha = gear_profile_next_corner(&m->tin, t, &a);
-    const int hb = gear_profile_next_corner(&m->tout, t, &b);
-    if (ha && hb) {
-        return a < b ? a : b;
-    }
-    return ha ? a : (hb ? b : (gear_time)-1);
-}
-
 gear_time gear_discrete_time(const gear_discrete *self)
 {
     return self->t0 + (gear_time)self->n * (gear_time)self->h;
@@ -548,7 +522,8 @@ gear_time gear_discrete_time(const gear_discrete *self)
 
 void gear_discrete_inputs_changed(gear_discrete *self)
 {
-    self->next_corner = next_corner(self->model, gear_discrete_time(self));
+    self->next_corner =
+        gear_model_next_corner(self->model, gear_discrete_time(self));
     self->held_valid = 0;
 }
 
@@ -571,7 +546,7 @@ void gear_discrete_step(gear_discrete *self)
             const gear_time c = self->next_corner;
             sub_step(self, t, c - t);
             t = c;
-            self->next_corner = next_corner(m, c);
+            self->next_corner = gear_model_next_corner(m, c);
         }
         sub_step(self, t, t_end - t);
     } else {
@@ -579,7 +554,7 @@ void gear_discrete_step(gear_discrete *self)
     }
     ++self->n;
     if (self->next_corner >= (gear_time)0 && self->next_corner <= t_end) {
-        self->next_corner = next_corner(m, t_end);
+        self->next_corner = gear_model_next_corner(m, t_end);
     }
 }
 
@@ -630,7 +605,7 @@ int gear_discrete_init_matrices(gear_discrete *self, const gear_model *m,
     self->kind = mats->kind;
     gear_discrete_coef_init(&self->c, m->p, mats);
     self->held_valid = 0;
-    self->next_corner = next_corner(m, t0);
+    self->next_corner = gear_model_next_corner(m, t0);
     return GEAR_OK;
 }
 

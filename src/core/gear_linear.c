@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "gear/gear.h"
+#include "gear_linalg.h"
 
 #define NZ 6 /* vibration subsystem: s1, d, s2, v1, vd, v2 */
 
@@ -74,8 +75,7 @@ static double max_abs(const double *M, int n)
     return m;
 }
 
-/* C = A B for n x n row-major matrices; C may not alias A or B. */
-static void matmul(const double *A, const double *B, double *C, int n)
+void gear_mat_mul(const double *A, const double *B, double *C, int n)
 {
     int i, j, k;
     for (i = 0; i < n; ++i) {
@@ -104,7 +104,7 @@ double gear_spectral_radius(const double *M, int n)
         X[j] = M[j] / norm;
     }
     for (i = 1; i <= GEAR_SPECTRAL_SQUARINGS; ++i) {
-        matmul(X, X, Y, n);
+        gear_mat_mul(X, X, Y, n);
         norm = max_abs(Y, n);
         if (!(norm > 0.0)) {
             return 0.0; /* nilpotent */
@@ -143,7 +143,7 @@ static void rk4_amplification(const double *A, double h, double *R, int n)
     }
     for (k = 4; k >= 1; --k) {
         /* R <- I + (h/k) A R */
-        matmul(A, R, T, n);
+        gear_mat_mul(A, R, T, n);
         for (i = 0; i < n * n; ++i) {
             R[i] = T[i] * (h / (double)k) + ((i % (n + 1) == 0) ? 1.0 : 0.0);
         }

@@ -560,17 +560,6 @@ static void segment(const gear_model *m, gear_model *mf, int *have_mf,
     advance_frozen(mf, piece, s, t, H);
 }
 
-static gear_time next_corner_of(const gear_model *m, gear_time t)
-{
-    gear_time a, b;
-    const int ha = gear_profile_next_corner(&m->tin, t, &a);
-    const int hb = gear_profile_next_corner(&m->tout, t, &b);
-    if (ha && hb) {
-        return a < b ? a : b;
-    }
-    return ha ? a : (hb ? b : (gear_time)-1);
-}
-
 void gear_rk4_step_events(gear_rk4 *self)
 {
     const gear_model *m = self->model;
@@ -585,7 +574,7 @@ void gear_rk4_step_events(gear_rk4 *self)
             segment(m, &mf, &have_mf, &self->s, t, (gear_real)(c - t),
                     GEAR_R(0.0));
             t = c;
-            self->next_corner = next_corner_of(m, c);
+            self->next_corner = gear_model_next_corner(m, c);
         }
         segment(m, &mf, &have_mf, &self->s, t, (gear_real)(t_end - t),
                 GEAR_R(0.0));
@@ -594,6 +583,6 @@ void gear_rk4_step_events(gear_rk4 *self)
     }
     ++self->n;
     if (self->next_corner >= (gear_time)0 && self->next_corner <= t_end) {
-        self->next_corner = next_corner_of(m, t_end);
+        self->next_corner = gear_model_next_corner(m, t_end);
     }
 }

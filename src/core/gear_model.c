@@ -70,6 +70,17 @@ void gear_model_torques(const gear_model *self, gear_time t, gear_time t_seg,
     *tout_Nm = gear_profile_eval(&self->tout, t, t_seg);
 }
 
+gear_time gear_model_next_corner(const gear_model *self, gear_time t)
+{
+    gear_time a, b;
+    const int ha = gear_profile_next_corner(&self->tin, t, &a);
+    const int hb = gear_profile_next_corner(&self->tout, t, &b);
+    if (ha && hb) {
+        return a < b ? a : b;
+    }
+    return ha ? a : (hb ? b : (gear_time)-1);
+}
+
 /* Elastic plus damping mesh force on the line of action, N: the paper's
  * linear mesh, or the nonlinear one of gear_mesh (gear_mesh.c). */
 

@@ -75,18 +75,6 @@ void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
     gear_add_rate(s, h * GEAR_RK4_AVG(GEAR_X_W1));
 }
 
-/* Earliest corner of either profile strictly after t, or -1. */
-static gear_time next_corner(const gear_model *m, gear_time t)
-{
-    gear_time a, b;
-    const int ha = gear_profile_next_corner(&m->tin, t, &a);
-    const int hb = gear_profile_next_corner(&m->tout, t, &b);
-    if (ha && hb) {
-        return a < b ? a : b;
-    }
-    return ha ? a : (hb ? b : (gear_time)-1);
-}
-
 int gear_rk4_init(gear_rk4 *self, const gear_model *m, const gear_state *s0,
                   double h, gear_time t0)
 {
@@ -105,7 +93,7 @@ int gear_rk4_init(gear_rk4 *self, const gear_model *m, const gear_state *s0,
     self->t0 = t0;
     self->h = h;
     gear_split_double(h, &self->h_r, &self->h_lo);
-    self->next_corner = next_corner(m, t0);
+    self->next_corner = gear_model_next_corner(m, t0);
     return GEAR_OK;
 }
 
@@ -117,7 +105,8 @@ gear_time gear_rk4_time(const gear_rk4 *self)
 
 void gear_rk4_inputs_changed(gear_rk4 *self)
 {
-    self->next_corner = next_corner(self->model, gear_rk4_time(self));
+    self->next_corner =
+        gear_model_next_corner(self->model, gear_rk4_time(self));
 }
 
 void gear_rk4_step(gear_rk4 *self)
@@ -140,7 +129,7 @@ void gear_rk4_step(gear_rk4 *self)
             const gear_time c = self->next_corner;
             gear_rk4_advance(&self->s, m, t, (gear_real)(c - t), GEAR_R(0.0));
             t = c;
-            self->next_corner = next_corner(m, c);
+            self->next_corner = gear_model_next_corner(m, c);
         }
         gear_rk4_advance(&self->s, m, t, (gear_real)(t_end - t), GEAR_R(0.0));
     } else {
@@ -148,6 +137,6 @@ void gear_rk4_step(gear_rk4 *self)
     }
     ++self->n;
     if (self->next_corner >= (gear_time)0 && self->next_corner <= t_end) {
-        self->next_corner = next_corner(m, t_end);
+        self->next_corner = gear_model_next_corner(m, t_end);
     }
 }

@@ -1,0 +1,9 @@
+/* gear_linalg.h - private to the core: small dense double helpers for the
+ * init-time matrix work (stability guard, propagators). */
+#ifndef GEAR_LINALG_H
+#define GEAR_LINALG_H
+
+/* C = A B for n x n row-major matrices; C may not alias A or B. */
+void gear_mat_mul(const double *A, const double *B, double *C, int n);
+
+#endif /* GEAR_LINALG_H */

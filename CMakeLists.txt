@@ -51,6 +51,8 @@ gear_core_library(gear_core_float)
 target_compile_definitions(gear_core_float PUBLIC GEAR_USE_FLOAT)
 add_library(gearc::core ALIAS gear_core)
 add_library(gearc::core_float ALIAS gear_core_float)
+set_target_properties(gear_core PROPERTIES EXPORT_NAME core)
+set_target_properties(gear_core_float PROPERTIES EXPORT_NAME core_float)
 
 # --- host library: parameter files, runs, solvers --------------------------
 file(GLOB GEAR_HOST_SOURCES CONFIGURE_DEPENDS src/host/*.c)
@@ -110,6 +112,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gearcConfigVersion.
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gearcConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/gearcConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gearc)
+# Relocatable: the prefix is found from the .pc file's own place.
+file(RELATIVE_PATH GEARC_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 configure_file(cmake/gearc.pc.in ${CMAKE_CURRENT_BINARY_DIR}/gearc.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gearc.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -5,7 +5,7 @@ JOBS       ?= 2
 CMAKE_ARGS ?=
 PARAMS     ?= examples/table1.params
 
-.PHONY: all build run test test-asan deps bench bench-hil plots clean help fuzz fuzz-build lint
+.PHONY: all build run test test-asan deps bench bench-hil plots firmware firmware-test clean help fuzz fuzz-build lint
 
 ## make lint: cppcheck and clang-tidy over src/ and include/, warnings as errors
 LINT_SOURCES = $(wildcard src/core/*.c src/host/*.c src/cli/*.c src/hil/*.c src/offline/*.c src/analysis/*.c)
@@ -34,6 +34,7 @@ test: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGEARC_TESTS=ON $(CMAKE_ARGS) >/dev/null
 	cmake --build $(BUILD) -j $(JOBS)
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	$(MAKE) --no-print-directory firmware-test
 	$(MAKE) --no-print-directory test-asan
 	$(MAKE) --no-print-directory lint
 	./tools/format_check.sh
@@ -64,8 +65,16 @@ bench-hil: build
 plots: build
 	GEARC_EXE=./$(BUILD)/gearc ./.venv/bin/python tools/plot.py $(PARAMS) --out plots
 
+## make firmware: Cortex-M images (QEMU MPS2) with sizes, model RAM and instructions/step
+firmware:
+	./firmware_port/size_report.sh
+
+## make firmware-test: the images under QEMU against the host core, bit for bit
+firmware-test:
+	./firmware_port/test_firmware.sh
+
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN)
+	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_FUZZ) firmware_port/build
 
 help:
 	@grep -E '^## ' Makefile | sed 's/^## //'

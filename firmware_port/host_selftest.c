@@ -17,13 +17,19 @@
 
 /* Host board context: a tick counter advanced by wait(), the script. */
 typedef struct host_ctx {
-    uint32_t now;           /* ticks elapsed (simulated: one per wait) */
+    uint32_t now; /* ticks elapsed (simulated: one per wait) */
     gear_cmd_script script;
 } host_ctx;
 
-static uint32_t host_ticks(void *ctx) { return ((host_ctx *)ctx)->now; }
+static uint32_t host_ticks(void *ctx)
+{
+    return ((host_ctx *)ctx)->now;
+}
 
-static void host_wait(void *ctx) { ((host_ctx *)ctx)->now++; }
+static void host_wait(void *ctx)
+{
+    ((host_ctx *)ctx)->now++;
+}
 
 static void host_write(void *ctx, const char *text)
 {
@@ -47,8 +53,8 @@ static void host_publish(void *ctx, const gear_port_sample *s)
 int main(int argc, char **argv)
 {
     static host_ctx ctx;
-    const gear_port port = {&ctx, host_ticks, host_wait, host_write,
-                            host_read, host_publish};
+    const gear_port port = {&ctx,       host_ticks, host_wait,
+                            host_write, host_read,  host_publish};
     const char *mode = argc > 1 ? argv[1] : "selftest";
     unsigned long n = argc > 2 ? strtoul(argv[2], NULL, 10) : 0xFFFFFFFFul;
     int rc;

@@ -24,11 +24,11 @@ ROOT="$(cd "$FW/.." && pwd)"
 B="${GEAR_FW_BUILD:-$FW/build}"
 STEPS="${BENCH_STEPS:-2000}"
 
-cmake -S "$FW" -B "$B" -DCMAKE_TOOLCHAIN_FILE="$FW/cmake/arm-none-eabi.cmake" \
-    -DGEAR_ROOT="$ROOT" >/dev/null && cmake --build "$B" -j 2 >/dev/null || {
+if ! cmake -S "$FW" -B "$B" -DCMAKE_TOOLCHAIN_FILE="$FW/cmake/arm-none-eabi.cmake" \
+    -DGEAR_ROOT="$ROOT" >/dev/null || ! cmake --build "$B" -j 2 >/dev/null; then
     echo "size_report.sh: build failed (run cmake --build $B)" >&2
     exit 1
-}
+fi
 opt="$(sed -n 's/^GEAR_FW_OPT:STRING=//p' "$B/CMakeCache.txt")"
 
 echo "== core objects (arm-none-eabi-size, $opt; flash = text + data)"
@@ -52,6 +52,27 @@ for real in float double; do
     done
     printf "%s m4f_%s at -Os: %s bytes text+data\n" "--" "$real" \
         "$(arm-none-eabi-size -t "$B"/core_Os_$real/*.o | awk '$NF == "(TOTALS)" {print $1 + $2}')"
+done
+
+# The core as linked into an image (after --gc-sections), from the map file.
+linked_core() { # MAPFILE: "text rodata data" bytes of libgear_core_* sections
+    awk 'function hex(h,  i, c, v) { v = 0; h = tolower(substr(h, 3))
+             for (i = 1; i <= length(h); i++) { c = index("0123456789abcdef", substr(h, i, 1)) - 1; v = v * 16 + c }
+             return v }
+         function add(sec, size, file) { if (file !~ /libgear_core/) return
+             if (sec ~ /^\.rodata/) ro += hex(size); else if (sec ~ /^\.data/) da += hex(size)
+             else if (sec ~ /^\.text/) tx += hex(size) }
+         /^Linker script and memory map/ { on = 1 }
+         !on { next }
+         /^ \.[a-z]/ && NF == 1 { sec = $1; getline; if (NF == 3) add(sec, $2, $3); next }
+         /^ \.[a-z]/ && NF == 4 { add($1, $3, $4) }
+         END { printf "%d %d %d\n", tx, ro, da }' "$1"
+}
+echo "== core as linked into each image (--gc-sections keeps what the app calls)"
+for v in m4f_float m4f_double m3_double m3_float; do
+    # shellcheck disable=SC2046  # three numbers on purpose
+    set -- $(linked_core "$B/gear_fw_$v.map")
+    printf "   %-10s text %6d  rodata %5d  data %3d  = %6d bytes flash\n" "$v" "$1" "$2" "$3" $(($1 + $2 + $3))
 done
 
 echo "== images (whole firmware: core + app + board + libm/libgcc)"
@@ -107,9 +128,13 @@ fd="$(sed -n 's/^bench: instr_per_rk4_step=//p' "$B/bench_m4f_double.txt")"
 fx="$(sed -n 's/^bench: instr_per_exact_tick=//p' "$B/bench_m4f_float.txt")"
 ram="$(probe_size float gear_probe_total)"
 fl="$(core_text m4f_float)"
+# shellcheck disable=SC2046  # three numbers on purpose
+set -- $(linked_core "$B/gear_fw_m4f_float.map")
+fll=$(($1 + $2 + $3))
 echo "== targets (benchmarks, not tests)"
 echo "   M4F float  instr/step $ff <= 400:   $(verdict "$ff" 400)"
 echo "   M4F double instr/step $fd <= 8000:  $(verdict "$fd" 8000)"
 echo "   M4F float exact tick $fx <= 250:    $(verdict "$fx" 250)"
-echo "   core flash (m4f_float) $fl B <= 4096: $(verdict "$fl" 4096)"
+echo "   core flash (m4f_float, all objects) $fl B <= 4096: $(verdict "$fl" 4096)"
+echo "   core flash (m4f_float, as linked) $fll B <= 4096: $(verdict "$fll" 4096)"
 echo "   model RAM (float) $ram B <= 256:     $(verdict "$ram" 256)"

@@ -25,6 +25,7 @@
 # Environment: GEAR_FW_BUILD (build dir, default firmware_port/build),
 # GEAR_QEMU_TIMEOUT (s per run, default 300), HOST_CC (default gcc).
 # Missing tools: `make deps` (tools/install_deps.sh) installs them.
+# shellcheck disable=SC2317  # functions are called through check()
 set -u
 FW="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "$FW/.." && pwd)"
@@ -151,7 +152,7 @@ include_check() {
 }
 
 run_image() { # VARIANT MODE OUTFILE EXPECTED_RC
-    "$FW/run_qemu.sh" "$B/gear_fw_$1.elf" $2 >"$3" 2>"$3.err"
+    "$FW/run_qemu.sh" "$B/gear_fw_$1.elf" "$2" >"$3" 2>"$3.err"
     rc=$?
     [ "$rc" -eq "$4" ] || { echo "exit code $rc (want $4)"; tail -5 "$3" "$3.err"; return 1; }
     echo "exit code $rc, $(grep -c '^[RP] ' "$3") rows"

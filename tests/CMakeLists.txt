@@ -53,6 +53,11 @@ add_test(NAME valgrind_cli
                  ${CMAKE_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(bad_inputs_catalogue full_disk PROPERTIES LABELS "reliability")
+
+# Install/export: find_package(gearc) and pkg-config consumers of the core.
+add_test(NAME install_consumers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install_consumers PROPERTIES LABELS "nosan")
 set_tests_properties(valgrind_cli PROPERTIES LABELS "reliability;nosan")
 
 foreach(sub hil analysis offline fast)

@@ -50,8 +50,8 @@ static int gear_app_start_exact(gear_app *self, const gear_state *s0,
 static int gear_app_start(gear_app *self, const gear_app_config *cfg)
 {
     gear_state s0;
-    int err = gear_state_init(&s0, &self->model, GEAR_START_REST, 0.0, 0.0,
-                              0.0);
+    int err =
+        gear_state_init(&s0, &self->model, GEAR_START_REST, 0.0, 0.0, 0.0);
     if (err != GEAR_OK) {
         return err;
     }
@@ -110,8 +110,7 @@ static void gear_app_apply(gear_app *self, float tin_Nm, float tout_Nm)
 {
     self->tin_Nm = tin_Nm;
     self->tout_Nm = tout_Nm;
-    gear_model_set_torques(&self->model, (gear_real)tin_Nm,
-                           (gear_real)tout_Nm);
+    gear_model_set_torques(&self->model, (gear_real)tin_Nm, (gear_real)tout_Nm);
     if (self->stepper == GEAR_APP_RK4) {
         gear_rk4_inputs_changed(&self->step.rk4);
     }

@@ -26,8 +26,8 @@ typedef enum gear_app_stepper {
 } gear_app_stepper;
 
 typedef struct gear_app_config {
-    uint32_t period_us;         /* tick period T, us, >= 1 */
-    gear_app_stepper stepper;   /* AUTO chooses */
+    uint32_t period_us;       /* tick period T, us, >= 1 */
+    gear_app_stepper stepper; /* AUTO chooses */
     /* EXACT only: matrices for this T precomputed on the host (gearc
      * --export-discrete, e.g. gear_table1_tick_1ms.h), or NULL to compute
      * them at init (a matrix exponential: ~1e6 double flops, ~10 KiB of
@@ -39,18 +39,18 @@ typedef struct gear_app_config {
  * a pointer to params and the stepper to model: do not copy the struct
  * after gear_app_init. Fields (ro) for the caller. */
 typedef struct gear_app {
-    gear_params params;        /* copy of the caller's parameters */
+    gear_params params; /* copy of the caller's parameters */
     gear_model model;
-    gear_app_stepper stepper;  /* EXACT or RK4 after init */
+    gear_app_stepper stepper; /* EXACT or RK4 after init */
     union {
-        gear_rk4 rk4;          /* RK4: state and counter, t = n h */
-        gear_discrete exact;   /* EXACT: state and counter, t = n T */
+        gear_rk4 rk4;        /* RK4: state and counter, t = n h */
+        gear_discrete exact; /* EXACT: state and counter, t = n T */
     } step;
-    double period_s;           /* tick period T, s */
-    uint32_t substeps;         /* steps per tick: 1 (EXACT) or ceil(T/h_auto) */
-    uint32_t done;             /* ticks processed */
-    uint32_t late;             /* ticks processed after the following tick fired */
-    float tin_Nm;              /* command in force, N m */
+    double period_s;   /* tick period T, s */
+    uint32_t substeps; /* steps per tick: 1 (EXACT) or ceil(T/h_auto) */
+    uint32_t done;     /* ticks processed */
+    uint32_t late;     /* ticks processed after the following tick fired */
+    float tin_Nm;      /* command in force, N m */
     float tout_Nm;
 } gear_app;
 
@@ -67,9 +67,9 @@ const gear_state *gear_app_state(const gear_app *self);
 double gear_app_time(const gear_app *self);
 
 /* One tick: read the command (port->read_command), hold it for the tick,
- * take one exact step or `substeps` RK4 steps, publish. Returns 0 after a tick, 1 when the
- * command source has ended (no step taken), GEAR_ERR_DIVERGED when the
- * state went non-finite. Cost: the step(s) + one publish. */
+ * take one exact step or `substeps` RK4 steps, publish. Returns 0 after a tick,
+ * 1 when the command source has ended (no step taken), GEAR_ERR_DIVERGED when
+ * the state went non-finite. Cost: the step(s) + one publish. */
 int gear_app_tick(gear_app *self, const gear_port *port);
 
 /* Run the tick loop for up to n_ticks ticks of port->ticks(): tick k runs
@@ -88,9 +88,9 @@ char *gear_app_format_sample(char *out, const gear_port_sample *s);
 
 /* A torque command that takes effect at a tick and holds until the next. */
 typedef struct gear_cmd_point {
-    uint32_t tick;  /* first tick the command applies to */
-    float tin_Nm;   /* motor torque, N m */
-    float tout_Nm;  /* load torque, N m */
+    uint32_t tick; /* first tick the command applies to */
+    float tin_Nm;  /* motor torque, N m */
+    float tout_Nm; /* load torque, N m */
 } gear_cmd_point;
 
 /* Replays a table of commands, one read per tick; stands in for a CAN
@@ -98,9 +98,9 @@ typedef struct gear_cmd_point {
 typedef struct gear_cmd_script {
     const gear_cmd_point *points; /* ticks increasing */
     size_t n;
-    size_t next;        /* next point to apply */
-    uint32_t tick;      /* ticks read so far */
-    uint32_t end_tick;  /* read returns -1 from this tick on */
+    size_t next;       /* next point to apply */
+    uint32_t tick;     /* ticks read so far */
+    uint32_t end_tick; /* read returns -1 from this tick on */
 } gear_cmd_script;
 
 /* The demo scenario: 35 N m from rest, 10 N m load at tick 8, reversed
@@ -127,8 +127,8 @@ int gear_app_selftest(const gear_port *port);
  * "selftest-exact: ok rows=501". */
 int gear_app_selftest_exact(const gear_port *port);
 
-#define GEAR_SELFTEST_ROWS 500u          /* rows after t = 0 */
-#define GEAR_SELFTEST_STEPS_PER_ROW 59u  /* h = 1e-4 s / 59 */
+#define GEAR_SELFTEST_ROWS 500u         /* rows after t = 0 */
+#define GEAR_SELFTEST_STEPS_PER_ROW 59u /* h = 1e-4 s / 59 */
 
 /* ------------------------------------------------------------- modes */
 

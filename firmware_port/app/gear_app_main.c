@@ -41,7 +41,8 @@ static void gear_app_report(const gear_port *port, const char *mode,
 static int gear_app_periodic(const gear_port *port, const char *mode,
                              const gear_app_config *cfg, uint32_t n_ticks)
 {
-    static gear_app app; /* caller-owned task state (static: not on the stack) */
+    static gear_app
+        app; /* caller-owned task state (static: not on the stack) */
     gear_params p;
     int rc;
     gear_params_table1(&p);

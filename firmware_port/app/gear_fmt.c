@@ -54,9 +54,15 @@ static char *gear_fmt_hex(char *out, uint64_t v, int digits)
     return out + digits;
 }
 
-char *gear_fmt_hex32(char *out, uint32_t v) { return gear_fmt_hex(out, v, 8); }
+char *gear_fmt_hex32(char *out, uint32_t v)
+{
+    return gear_fmt_hex(out, v, 8);
+}
 
-char *gear_fmt_hex64(char *out, uint64_t v) { return gear_fmt_hex(out, v, 16); }
+char *gear_fmt_hex64(char *out, uint64_t v)
+{
+    return gear_fmt_hex(out, v, 16);
+}
 
 char *gear_fmt_f64(char *out, double v)
 {

@@ -16,17 +16,15 @@
 
 #define GEAR_SELFTEST_DT_S 1e-4 /* output interval, s */
 
-static void gear_selftest_row(const gear_port *port, uint32_t row,
-                              double t_s, const gear_state *s,
-                              const gear_model *m)
+static void gear_selftest_row(const gear_port *port, uint32_t row, double t_s,
+                              const gear_state *s, const gear_model *m)
 {
     char line[GEAR_FMT_ROW_MAX];
     (void)gear_fmt_row(line, "R", row, t_s, s, m);
     port->write(port->ctx, line);
 }
 
-static void gear_selftest_fail(const gear_port *port, const char *what,
-                               int err)
+static void gear_selftest_fail(const gear_port *port, const char *what, int err)
 {
     char line[96];
     char *p = gear_fmt_str(line, "selftest: FAIL ");
@@ -57,9 +55,9 @@ static int gear_selftest_setup(gear_params *p, gear_model *m, gear_rk4 *rk)
     if (err != GEAR_OK) {
         return err;
     }
-    return gear_rk4_init(rk, m, &s0,
-                         GEAR_SELFTEST_DT_S / (double)GEAR_SELFTEST_STEPS_PER_ROW,
-                         0.0);
+    return gear_rk4_init(
+        rk, m, &s0, GEAR_SELFTEST_DT_S / (double)GEAR_SELFTEST_STEPS_PER_ROW,
+        0.0);
 }
 
 int gear_app_selftest(const gear_port *port)

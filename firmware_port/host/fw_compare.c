@@ -27,9 +27,9 @@ typedef struct fw_rows {
     uint64_t bits[FW_MAX_ROWS][FW_NCOL];
 } fw_rows;
 
-static const char *const fw_col_names[FW_NCOL] = {
-    "t", "theta1", "theta2", "theta3", "theta4",
-    "omega1", "omega2", "omega3", "omega4"};
+static const char *const fw_col_names[FW_NCOL] = {"t",      "theta1", "theta2",
+                                                  "theta3", "theta4", "omega1",
+                                                  "omega2", "omega3", "omega4"};
 
 static double fw_from_bits(uint64_t b)
 {
@@ -38,36 +38,43 @@ static double fw_from_bits(uint64_t b)
     return d;
 }
 
-/* "R 12 <hex> x9" or "P 3 ...": returns 1 and fills row k. */
+/* "R 12 <hex> x9" or "P 3 ...": returns 1 and fills the next row. */
 static int fw_parse_hex_row(const char *line, fw_rows *r)
 {
-    char tag[8];
-    unsigned idx;
-    unsigned long long b[FW_NCOL];
+    const char *p = line + 1;
+    char *end;
     int j;
-    if (sscanf(line, "%7s %u %llx %llx %llx %llx %llx %llx %llx %llx %llx", tag,
-               &idx, &b[0], &b[1], &b[2], &b[3], &b[4], &b[5], &b[6], &b[7],
-               &b[8]) != 11 ||
-        (strcmp(tag, "R") != 0 && strcmp(tag, "P") != 0)) {
+    if ((line[0] != 'R' && line[0] != 'P') || line[1] != ' ') {
+        return 0;
+    }
+    (void)strtoul(p, &end, 10); /* the row index */
+    if (end == p) {
         return 0;
     }
     for (j = 0; j < FW_NCOL; ++j) {
-        r->bits[r->n][j] = (uint64_t)b[j];
-        r->v[r->n][j] = fw_from_bits((uint64_t)b[j]);
+        p = end;
+        r->bits[r->n][j] = (uint64_t)strtoull(p, &end, 16);
+        if (end == p) {
+            return 0;
+        }
+        r->v[r->n][j] = fw_from_bits(r->bits[r->n][j]);
     }
     return 1;
 }
 
+/* "t,theta1,...,omega4" with %.17g values (a header line fails). */
 static int fw_parse_csv_row(const char *line, fw_rows *r)
 {
-    double *v = r->v[r->n];
+    const char *p = line;
+    char *end;
     int j;
-    if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2],
-               &v[3], &v[4], &v[5], &v[6], &v[7], &v[8]) != FW_NCOL) {
-        return 0;
-    }
     for (j = 0; j < FW_NCOL; ++j) {
-        memcpy(&r->bits[r->n][j], &v[j], sizeof v[j]);
+        r->v[r->n][j] = strtod(p, &end);
+        if (end == p || (j + 1 < FW_NCOL && *end != ',')) {
+            return 0;
+        }
+        memcpy(&r->bits[r->n][j], &r->v[r->n][j], sizeof(double));
+        p = end + 1;
     }
     return 1;
 }
@@ -143,17 +150,20 @@ static int fw_norm(const fw_rows *a, const fw_rows *ref, double tol)
             jw = j;
         }
     }
-    printf("norm: rows %zu, max normalised error %.3e (%s), tolerance %.1e: %s\n",
-           a->n, worst, fw_col_names[jw], tol, worst <= tol ? "ok" : "FAIL");
+    printf(
+        "norm: rows %zu, max normalised error %.3e (%s), tolerance %.1e: %s\n",
+        a->n, worst, fw_col_names[jw], tol, worst <= tol ? "ok" : "FAIL");
     return worst <= tol ? 0 : 1;
 }
 
 int main(int argc, char **argv)
 {
     static fw_rows a, b;
-    if (argc < 4 || (strcmp(argv[1], "bits") != 0 && strcmp(argv[1], "norm") != 0) ||
+    if (argc < 4 ||
+        (strcmp(argv[1], "bits") != 0 && strcmp(argv[1], "norm") != 0) ||
         (strcmp(argv[1], "norm") == 0 && argc < 5)) {
-        fprintf(stderr, "usage: fw_compare bits A B | fw_compare norm A REF TOL\n");
+        fprintf(stderr,
+                "usage: fw_compare bits A B | fw_compare norm A REF TOL\n");
         return 2;
     }
     if (fw_load(argv[2], &a) != 0 || fw_load(argv[3], &b) != 0) {

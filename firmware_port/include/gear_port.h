@@ -22,12 +22,12 @@ extern "C" {
 
 /* What a periodic task publishes after each tick. Borrowed for the call. */
 typedef struct gear_port_sample {
-    uint32_t tick;            /* tick index k: the state is at t = (k+1) T */
-    double t_s;               /* time of the state, s, from the RK4 counter */
-    uint32_t substeps;        /* RK4 steps taken in this tick */
-    float tin_Nm, tout_Nm;    /* torque command held during the tick, N m */
-    const gear_state *state;  /* state after the tick (relative coordinates) */
-    const gear_model *model;  /* for gear_state_absolute() */
+    uint32_t tick;           /* tick index k: the state is at t = (k+1) T */
+    double t_s;              /* time of the state, s, from the RK4 counter */
+    uint32_t substeps;       /* RK4 steps taken in this tick */
+    float tin_Nm, tout_Nm;   /* torque command held during the tick, N m */
+    const gear_state *state; /* state after the tick (relative coordinates) */
+    const gear_model *model; /* for gear_state_absolute() */
 } gear_port_sample;
 
 typedef struct gear_port {

@@ -27,30 +27,39 @@ static inline void stage_point(const gear_real *x, const gear_real *k,
 
 /* Torques at the start, middle and end of a step (N m); pieces of the
  * profiles chosen at the midpoint. Constant inputs skip the evaluation. */
+/* 1 when both torques are constant: no time needed (the time is a double,
+ * in software on a single-precision FPU). */
+static int inputs_constant(const gear_model *m)
+{
+    return m->tin.kind == GEAR_PROFILE_CONST &&
+           m->tout.kind == GEAR_PROFILE_CONST;
+}
+
 static void step_torques(const gear_model *m, gear_time t, gear_real h,
                          gear_real tin[3], gear_real tout[3])
 {
-    const gear_time t_mid = t + (gear_time)(GEAR_R(0.5) * h);
-    if (m->tin.kind == GEAR_PROFILE_CONST &&
-        m->tout.kind == GEAR_PROFILE_CONST) {
+    gear_time t_mid;
+    if (inputs_constant(m)) {
         tin[0] = tin[1] = tin[2] = m->tin.value;
         tout[0] = tout[1] = tout[2] = m->tout.value;
         return;
     }
+    t_mid = t + (gear_time)(GEAR_R(0.5) * h);
     gear_model_torques(m, t, t_mid, &tin[0], &tout[0]);
     gear_model_torques(m, t_mid, t_mid, &tin[1], &tout[1]);
     gear_model_torques(m, t + (gear_time)h, t_mid, &tin[2], &tout[2]);
 }
 
-void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
-                      gear_real h, gear_real h_lo)
+/* One RK4 step of h with the torques at its start, middle and end. */
+static void advance_with(gear_state *s, const gear_model *m,
+                         const gear_real tin[3], const gear_real tout[3],
+                         gear_real h, gear_real h_lo)
 {
     const gear_real hh = GEAR_R(0.5) * h;
     const gear_real w1 = s->x[GEAR_X_W1];
     gear_real k1[GEAR_NX], k2[GEAR_NX], k3[GEAR_NX], k4[GEAR_NX], y[GEAR_NX];
-    gear_real tin[3], tout[3], p, e;
+    gear_real p, e;
 
-    step_torques(m, t, h, tin, tout);
     gear_physics_deriv(m, s->x, tin[0], tout[0], k1);
     stage_point(s->x, k1, hh, y);
     gear_physics_deriv(m, y, tin[1], tout[1], k2);
@@ -73,6 +82,14 @@ void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
                        h * h * SIXTH *
                            (k1[GEAR_X_W1] + k2[GEAR_X_W1] + k3[GEAR_X_W1]));
     gear_add_rate(s, h * GEAR_RK4_AVG(GEAR_X_W1));
+}
+
+void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
+                      gear_real h, gear_real h_lo)
+{
+    gear_real tin[3], tout[3];
+    step_torques(m, t, h, tin, tout);
+    advance_with(s, m, tin, tout, h, h_lo);
 }
 
 int gear_rk4_init(gear_rk4 *self, const gear_model *m, const gear_state *s0,
@@ -112,16 +129,25 @@ void gear_rk4_inputs_changed(gear_rk4 *self)
 void gear_rk4_step(gear_rk4 *self)
 {
     const gear_model *m = self->model;
-    gear_time t = gear_rk4_time(self), t_end;
+    gear_time t, t_end;
     if (m->mesh.events) {
         gear_rk4_step_events(self); /* mesh discontinuities: gear_mesh.c */
         return;
     }
     if (self->next_corner < (gear_time)0) { /* no corner ahead */
-        gear_rk4_advance(&self->s, m, t, self->h_r, self->h_lo);
+        if (inputs_constant(m)) {
+            const gear_real tin[3] = {m->tin.value, m->tin.value, m->tin.value};
+            const gear_real tout[3] = {m->tout.value, m->tout.value,
+                                       m->tout.value};
+            advance_with(&self->s, m, tin, tout, self->h_r, self->h_lo);
+        } else {
+            gear_rk4_advance(&self->s, m, gear_rk4_time(self), self->h_r,
+                             self->h_lo);
+        }
         ++self->n;
         return;
     }
+    t = gear_rk4_time(self);
     t_end = self->t0 + (gear_time)(int64_t)(self->n + 1u) * (gear_time)self->h;
     if (self->next_corner > t && self->next_corner < t_end) {
         /* Split at each corner inside the step so no stage straddles one. */

@@ -4,9 +4,9 @@
  * and SysTick counts core-clock cycles of virtual time (25 MHz: one count
  * per 40 instructions). The factor is not assumed: a calibration loop of
  * known length (2 instructions per iteration) measures instructions per
- * SysTick count first. Figures include the loop and call overhead (~4
- * instructions per step). Without -icount the numbers are host time.
- * SysTick must run (main starts it at 1 kHz).
+ * SysTick count first. Case: mps2_bench_case (steady 3000 rpm). Figures include
+ * the loop and call overhead (~4 instructions per step). Without -icount the
+ * numbers are host time. SysTick must run (main starts it at 1 kHz).
  */
 #include <stdint.h>
 
@@ -78,6 +78,23 @@ static void mps2_bench_sizes(void)
     mps2_sh_write0(line);
 }
 
+/* The benchmark case: Table 1 at 3000 rpm (input shaft 314.16 rad/s)
+ * under a balancing load (T_in = 35 N m, T_out = 35 rg/rp = 70 N m): a
+ * steady speed, so the cost per step does not depend on how many are
+ * timed (the angle's revolution wrap runs once per 20 ms). p must outlive m. */
+#define MPS2_BENCH_OMEGA0 314.159265358979 /* rad/s */
+static int mps2_bench_case(gear_params *p, gear_model *m, gear_state *s0)
+{
+    int err;
+    gear_params_table1(p);
+    err = gear_model_init(m, p);
+    if (err != GEAR_OK) {
+        return err;
+    }
+    gear_model_set_torques(m, GEAR_R(35.0), GEAR_R(70.0));
+    return gear_state_init(s0, m, GEAR_START_REST, MPS2_BENCH_OMEGA0, 0.0, 0.0);
+}
+
 static int mps2_ignore_cmd(void *ctx, float *tin_Nm, float *tout_Nm)
 {
     (void)ctx;
@@ -111,8 +128,8 @@ static void mps2_bench_rk4_tick(uint64_t calib)
     }
     app.tin_Nm = 35.0f;
     gear_model_set_torques(&app.model, GEAR_R(35.0), GEAR_R(0.0));
-    mps2_bench_line("instr_per_tick_1ms_rk4", mps2_elapsed_tick(&app, &port), 1u,
-                    calib);
+    mps2_bench_line("instr_per_tick_1ms_rk4", mps2_elapsed_tick(&app, &port),
+                    1u, calib);
     mps2_bench_u32("substeps_per_tick_rk4", app.substeps);
 }
 
@@ -123,8 +140,9 @@ static uint64_t mps2_elapsed_exact(gear_discrete *d, uint32_t steps,
     uint32_t i;
     for (i = 0u; i < steps; ++i) {
         /* alternate: a new command every tick (the held terms recomputed) */
-        const gear_real tin = (alternate && (i & 1u)) ? GEAR_R(34.0) : GEAR_R(35.0);
-        gear_discrete_step_torques(d, tin, GEAR_R(0.0));
+        const gear_real tin =
+            (alternate && (i & 1u)) ? GEAR_R(34.0) : GEAR_R(35.0);
+        gear_discrete_step_torques(d, tin, GEAR_R(70.0));
     }
     return mps2_systick_cycles() - c0;
 }
@@ -139,9 +157,7 @@ static void mps2_bench_exact(uint32_t steps, uint64_t calib)
     gear_state s0;
     uint64_t c0;
     int err;
-    gear_params_table1(&p);
-    if (gear_model_init(&m, &p) != GEAR_OK ||
-        gear_state_init(&s0, &m, GEAR_START_REST, 0.0, 0.0, 0.0) != GEAR_OK) {
+    if (mps2_bench_case(&p, &m, &s0) != GEAR_OK) {
         return;
     }
     c0 = mps2_systick_cycles();
@@ -164,12 +180,9 @@ static int mps2_bench_rk4(uint32_t steps, uint64_t calib)
     gear_model m;
     gear_state s0;
     gear_rk4 rk;
-    gear_params_table1(&p);
-    if (gear_model_init(&m, &p) != GEAR_OK ||
-        gear_state_init(&s0, &m, GEAR_START_REST, 0.0, 0.0, 0.0) != GEAR_OK) {
+    if (mps2_bench_case(&p, &m, &s0) != GEAR_OK) {
         return MPS2_EXIT_FAIL;
     }
-    gear_model_set_torques(&m, GEAR_R(35.0), GEAR_R(0.0));
     if (gear_rk4_init(&rk, &m, &s0, 1e-4 / 59.0, 0.0) != GEAR_OK) {
         return MPS2_EXIT_FAIL;
     }

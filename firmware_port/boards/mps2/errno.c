@@ -9,4 +9,7 @@ int *__errno(void);
 
 static int mps2_errno; /* written by libm on domain/range errors */
 
-int *__errno(void) { return &mps2_errno; }
+int *__errno(void)
+{
+    return &mps2_errno;
+}

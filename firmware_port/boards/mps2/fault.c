@@ -30,10 +30,10 @@ void mps2_faults_enable(void)
 static const char *mps2_exception_name(uint32_t ipsr)
 {
     static const char *const names[16] = {
-        "thread", "reset",  "NMI",        "HardFault",
-        "MemManage", "BusFault", "UsageFault", "reserved",
-        "reserved", "reserved", "reserved", "SVCall",
-        "DebugMonitor", "reserved", "PendSV", "SysTick"};
+        "thread",       "reset",    "NMI",        "HardFault",
+        "MemManage",    "BusFault", "UsageFault", "reserved",
+        "reserved",     "reserved", "reserved",   "SVCall",
+        "DebugMonitor", "reserved", "PendSV",     "SysTick"};
     return ipsr < 16u ? names[ipsr] : "IRQ";
 }
 

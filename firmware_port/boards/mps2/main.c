@@ -58,7 +58,7 @@ static void mps2_port_publish(void *ctx, const gear_port_sample *s)
 }
 
 static mps2_port_ctx mps2_ctx;
-static const gear_port mps2_port = {&mps2_ctx, mps2_port_ticks,
+static const gear_port mps2_port = {&mps2_ctx,      mps2_port_ticks,
                                     mps2_port_wait, mps2_port_write,
                                     mps2_port_read, mps2_port_publish};
 
@@ -133,7 +133,8 @@ static int mps2_dispatch(const char *args)
     rc = gear_app_main(&mps2_port, mode, mps2_arg_u32(args, UINT32_MAX));
     if (rc == 2) {
         mps2_sh_write0("usage: selftest | selftest-exact | periodic [N] | "
-                       "periodic-rk4 [N] | periodic-header [N] | bench[-rk4|-exact] [N] | fault\n");
+                       "periodic-rk4 [N] | periodic-header [N] | "
+                       "bench[-rk4|-exact] [N] | fault\n");
     }
     return rc;
 }

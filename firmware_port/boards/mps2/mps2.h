@@ -13,9 +13,9 @@
 
 /* Exit codes reported through SYS_EXIT_EXTENDED. */
 #define MPS2_EXIT_OK 0
-#define MPS2_EXIT_FAIL 1    /* the application reported a failure */
-#define MPS2_EXIT_USAGE 2   /* unknown mode on the command line */
-#define MPS2_EXIT_FAULT 3   /* a fault or an unexpected exception */
+#define MPS2_EXIT_FAIL 1  /* the application reported a failure */
+#define MPS2_EXIT_USAGE 2 /* unknown mode on the command line */
+#define MPS2_EXIT_FAULT 3 /* a fault or an unexpected exception */
 
 /* ------------------------------------------------ semihosting (bkpt 0xAB) */
 

@@ -21,9 +21,15 @@ static uint32_t mps2_sh_call(uint32_t op, const void *arg)
     return r0;
 }
 
-void mps2_sh_write0(const char *s) { (void)mps2_sh_call(SYS_WRITE0, s); }
+void mps2_sh_write0(const char *s)
+{
+    (void)mps2_sh_call(SYS_WRITE0, s);
+}
 
-void mps2_sh_writec(char c) { (void)mps2_sh_call(SYS_WRITEC, &c); }
+void mps2_sh_writec(char c)
+{
+    (void)mps2_sh_call(SYS_WRITEC, &c);
+}
 
 int mps2_sh_cmdline(char *buf, uint32_t len)
 {
@@ -44,8 +50,9 @@ void mps2_sh_exit(int code)
     block[1] = (uint32_t)code;
     (void)mps2_sh_call(SYS_EXIT_EXTENDED, block);
     /* A debugger without SYS_EXIT_EXTENDED: plain SYS_EXIT (0 or 1). */
-    (void)mps2_sh_call(SYS_EXIT, code == 0 ? (const void *)ADP_STOPPED_APPLICATION_EXIT
-                                           : (const void *)0x20023u);
+    (void)mps2_sh_call(SYS_EXIT,
+                       code == 0 ? (const void *)ADP_STOPPED_APPLICATION_EXIT
+                                 : (const void *)0x20023u);
     for (;;) {
         __asm__ volatile("wfi");
     }

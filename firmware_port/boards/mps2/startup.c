@@ -29,6 +29,8 @@ typedef union mps2_vector {
 
 #define MPS2_N_IRQ 32 /* CMSDK peripherals of AN385/AN386 */
 
+/* One vector per line, as in the Armv7-M reference manual. */
+/* clang-format off */
 #define MPS2_IRQ {.handler = Fault_Handler} /* unexpected interrupt */
 #define MPS2_IRQ8 MPS2_IRQ, MPS2_IRQ, MPS2_IRQ, MPS2_IRQ, \
                   MPS2_IRQ, MPS2_IRQ, MPS2_IRQ, MPS2_IRQ
@@ -50,6 +52,7 @@ const mps2_vector mps2_vectors[16 + MPS2_N_IRQ] = {
     {.handler = SysTick_Handler},
     MPS2_IRQ8, MPS2_IRQ8, MPS2_IRQ8, MPS2_IRQ8, /* IRQ 0..31 */
 };
+/* clang-format on */
 
 /* The FPU must be on before the first FP instruction: nothing here (or in
  * the copy loops) uses one, and main is called only afterwards. */
@@ -61,16 +64,24 @@ static void mps2_fpu_enable(void)
 #endif
 }
 
+/* Words between two linker symbols (as addresses: they are not one C
+ * object, so no pointer comparison between them). */
+static uintptr_t mps2_words(const uint32_t *begin, const uint32_t *end)
+{
+    return ((uintptr_t)end - (uintptr_t)begin) / sizeof(uint32_t);
+}
+
 void Reset_Handler(void)
 {
-    const uint32_t *src = _sidata;
-    uint32_t *dst;
+    uintptr_t i, n;
     mps2_fpu_enable();
-    for (dst = _sdata; dst < _edata; ++dst) {
-        *dst = *src++;
+    n = mps2_words(_sdata, _edata);
+    for (i = 0u; i < n; ++i) {
+        _sdata[i] = _sidata[i];
     }
-    for (dst = _sbss; dst < _ebss; ++dst) {
-        *dst = 0u;
+    n = mps2_words(_sbss, _ebss);
+    for (i = 0u; i < n; ++i) {
+        _sbss[i] = 0u;
     }
     mps2_sh_exit(main());
 }

@@ -11,12 +11,15 @@
 #define SYST_CSR_TICKINT 0x2u
 #define SYST_CSR_CLKSOURCE 0x4u /* core clock, not the reference clock */
 
-static volatile uint32_t mps2_ticks;  /* periods elapsed; ISR-owned */
-static uint32_t mps2_reload;          /* cycles per period - 1 */
+static volatile uint32_t mps2_ticks; /* periods elapsed; ISR-owned */
+static uint32_t mps2_reload;         /* cycles per period - 1 */
 
 void SysTick_Handler(void);
 
-void SysTick_Handler(void) { mps2_ticks++; }
+void SysTick_Handler(void)
+{
+    mps2_ticks++;
+}
 
 void mps2_systick_start(uint32_t core_hz, uint32_t rate_hz)
 {
@@ -28,7 +31,10 @@ void mps2_systick_start(uint32_t core_hz, uint32_t rate_hz)
     SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
 }
 
-uint32_t mps2_systick_ticks(void) { return mps2_ticks; }
+uint32_t mps2_systick_ticks(void)
+{
+    return mps2_ticks;
+}
 
 uint64_t mps2_systick_cycles(void)
 {

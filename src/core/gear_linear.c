@@ -232,8 +232,8 @@ double gear_auto_step_span(const gear_model *m, double output_dt, double t_span)
     if (!(n >= 1.0)) {
         n = 1.0;
     }
-    while (output_dt / n > m->h_max) {
-        n += 1.0;
+    if (output_dt / n > m->h_max) {
+        n = ceil(output_dt / m->h_max); /* h |lambda| = 0.03 is far below */
     }
     return output_dt / n;
 }

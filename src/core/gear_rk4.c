@@ -11,14 +11,21 @@ static const gear_real SIXTH = GEAR_R(0.16666666666666666667);
 static inline void stage_point(const gear_real *x, const gear_real *k,
                                gear_real c, gear_real *y)
 {
-    y[GEAR_X_TH1] = x[GEAR_X_TH1] + c * k[GEAR_X_TH1];
     y[GEAR_X_S1] = x[GEAR_X_S1] + c * k[GEAR_X_S1];
     y[GEAR_X_D] = x[GEAR_X_D] + c * k[GEAR_X_D];
     y[GEAR_X_S2] = x[GEAR_X_S2] + c * k[GEAR_X_S2];
-    y[GEAR_X_W1] = x[GEAR_X_W1] + c * k[GEAR_X_W1];
     y[GEAR_X_V1] = x[GEAR_X_V1] + c * k[GEAR_X_V1];
     y[GEAR_X_VD] = x[GEAR_X_VD] + c * k[GEAR_X_VD];
     y[GEAR_X_V2] = x[GEAR_X_V2] + c * k[GEAR_X_V2];
+}
+
+/* theta1 and w1 of a stage: only a mesh whose force depends on the pinion
+ * angle reads them (theta1's own increment is formed in add_angle). */
+static inline void stage_angle(const gear_real *x, const gear_real *k,
+                               gear_real c, gear_real *y)
+{
+    y[GEAR_X_TH1] = x[GEAR_X_TH1] + c * k[GEAR_X_TH1];
+    y[GEAR_X_W1] = x[GEAR_X_W1] + c * k[GEAR_X_W1];
 }
 
 /* The RK4 weights: (k1 + 2 k2 + 2 k3 + k4) / 6 of component i. */
@@ -60,12 +67,25 @@ static void advance_with(gear_state *s, const gear_model *m,
     gear_real k1[GEAR_NX], k2[GEAR_NX], k3[GEAR_NX], k4[GEAR_NX], y[GEAR_NX];
     gear_real p, e;
 
+    const int phase = m->mesh.phase;
+
+    y[GEAR_X_TH1] = s->x[GEAR_X_TH1];
+    y[GEAR_X_W1] = s->x[GEAR_X_W1];
     gear_physics_deriv(m, s->x, tin[0], tout[0], k1);
     stage_point(s->x, k1, hh, y);
+    if (phase) {
+        stage_angle(s->x, k1, hh, y);
+    }
     gear_physics_deriv(m, y, tin[1], tout[1], k2);
     stage_point(s->x, k2, hh, y);
+    if (phase) {
+        stage_angle(s->x, k2, hh, y);
+    }
     gear_physics_deriv(m, y, tin[1], tout[1], k3);
     stage_point(s->x, k3, h, y);
+    if (phase) {
+        stage_angle(s->x, k3, h, y);
+    }
     gear_physics_deriv(m, y, tin[2], tout[2], k4);
 
     s->x[GEAR_X_S1] += h * GEAR_RK4_AVG(GEAR_X_S1);
@@ -134,16 +154,16 @@ void gear_rk4_step(gear_rk4 *self)
         gear_rk4_step_events(self); /* mesh discontinuities: gear_mesh.c */
         return;
     }
+    if (inputs_constant(m)) { /* live torques: no time, no corners */
+        const gear_real tin[3] = {m->tin.value, m->tin.value, m->tin.value};
+        const gear_real tout[3] = {m->tout.value, m->tout.value, m->tout.value};
+        advance_with(&self->s, m, tin, tout, self->h_r, self->h_lo);
+        ++self->n;
+        return;
+    }
     if (self->next_corner < (gear_time)0) { /* no corner ahead */
-        if (inputs_constant(m)) {
-            const gear_real tin[3] = {m->tin.value, m->tin.value, m->tin.value};
-            const gear_real tout[3] = {m->tout.value, m->tout.value,
-                                       m->tout.value};
-            advance_with(&self->s, m, tin, tout, self->h_r, self->h_lo);
-        } else {
-            gear_rk4_advance(&self->s, m, gear_rk4_time(self), self->h_r,
-                             self->h_lo);
-        }
+        gear_rk4_advance(&self->s, m, gear_rk4_time(self), self->h_r,
+                         self->h_lo);
         ++self->n;
         return;
     }

@@ -18,6 +18,15 @@ static int key_fail(const gear_run *r, const char *key, char *msg,
     return -1;
 }
 
+#define GEAR_RUN_MAX_STEPS_PER_ROW 1e9
+
+/* Solvers that take the fixed RK4 step r->h. */
+static int uses_rk4_step(const char *solver)
+{
+    return strcmp(solver, "rk4") == 0 || strcmp(solver, "rk4-stagewise") == 0 ||
+           strcmp(solver, "arkode-rk4") == 0;
+}
+
 static int choose_step(gear_run *r, char *msg)
 {
     const gear_case *c = r->c;
@@ -44,6 +53,21 @@ static int choose_step(gear_run *r, char *msg)
             return key_fail(r, "dt", msg, what);
         }
         r->h = c->output_dt / n;
+    }
+    if (!(c->output_dt / r->h <= GEAR_RUN_MAX_STEPS_PER_ROW)) {
+        if (!uses_rk4_step(c->solver)) {
+            /* exact and the adaptive solvers do not take this step */
+            r->h = c->output_dt / GEAR_RUN_MAX_STEPS_PER_ROW;
+            r->steps_per_row = (uint64_t)GEAR_RUN_MAX_STEPS_PER_ROW;
+            return 0;
+        }
+        snprintf(what, sizeof what,
+                 "the step for RK4 (%.3g s, |lambda_max| = %.3g 1/s) would "
+                 "take more than %.0f steps per output_dt: the model is too "
+                 "stiff for a fixed-step explicit method (try --solver exact "
+                 "or arkode-implicit)",
+                 r->h, r->model.lambda_max, GEAR_RUN_MAX_STEPS_PER_ROW);
+        return key_fail(r, c->dt > 0.0 ? "dt" : "output_dt", msg, what);
     }
     r->steps_per_row = (uint64_t)floor(c->output_dt / r->h + 0.5);
     return 0;

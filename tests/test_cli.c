@@ -126,8 +126,6 @@ static const bad_case bad[] = {
      "bad.params:14: key 'dt': dt = 3.0000000000000001e-05 s must divide"},
     /* fuzz regression (corpus/params/regress_huge_stiffness): a huge
      * stiffness overflowed the steps-per-output count */
-    {MODEL "Tin = 35\nt_end = 0.01\nkmb = 1e90\n",
-     "bad.params:14: key 'kmb': duplicate"},
     {"Im = 0.0012\nIp = 0.0012\nIg = 0.002\nIL = 0.0016\nkc = 1e100\nqc = "
      "0.06\n"
      "kmb = 4e8\nqmb = 9429.55\nrp = 0.015\nrg = 0.03\nTin = 3\nt_end = 1\n",

@@ -50,7 +50,6 @@ typedef struct extra_entry {
 } extra_entry;
 
 static const extra_entry extras[] = {
-    {"--stagewise", 0},
     {"--tick-us", 1},
     {"--rpm", 1},
 #ifdef GEARC_HAVE_HIL

@@ -37,7 +37,7 @@ test: deps
 	$(MAKE) --no-print-directory firmware-test
 	$(MAKE) --no-print-directory test-asan
 	$(MAKE) --no-print-directory lint
-	./tools/format_check.sh
+	./tools/format_check.sh --all
 	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(FUZZ_SMOKE_SECONDS)
 
 ## the whole C test suite again under AddressSanitizer + UBSan

@@ -13,6 +13,7 @@
 
 #include "gear/gear.h"
 #include "gear_case.h"
+#include "gear_output.h"
 #include "gear_cli.h"
 #include "gear_run.h"
 
@@ -270,33 +271,6 @@ static void print_summary(const gear_run *r, const csv_sink *cs,
     gear_cli_summary_extra(r, st);
 }
 
-/* Temporary name beside the final one, so rename() is atomic. */
-static FILE *open_output(const char *path, char *tmp, size_t len)
-{
-    int fd;
-    snprintf(tmp, len, "%s.tmp.XXXXXX", path);
-    fd = mkstemp(tmp);
-    if (fd < 0) {
-        return NULL;
-    }
-    return fdopen(fd, "w");
-}
-
-static int finish_output(FILE *f, const char *tmp, const char *path, int ok)
-{
-    int bad = ferror(f) || fflush(f) != 0 || fsync(fileno(f)) != 0;
-    bad |= fclose(f) != 0;
-    if (!ok || bad) {
-        unlink(tmp);
-        return bad ? -1 : 0;
-    }
-    if (rename(tmp, path) != 0) {
-        unlink(tmp);
-        return -1;
-    }
-    return 0;
-}
-
 static int run_batch(const gear_cli *o, gear_run *r)
 {
     static char buf[1 << 16];
@@ -316,7 +290,7 @@ static int run_batch(const gear_cli *o, gear_run *r)
         return EXIT_BAD_INPUT;
     }
     if (o->out_path != NULL) {
-        f = open_output(o->out_path, tmp, sizeof tmp);
+        f = gear_output_open(o->out_path, tmp, sizeof tmp);
         if (f == NULL) {
             fprintf(stderr, "gearc: %s: cannot create output: %s\n",
                     o->out_path, strerror(errno));
@@ -331,7 +305,7 @@ static int run_batch(const gear_cli *o, gear_run *r)
         snprintf(msg, sizeof msg, "write error: %s", strerror(errno));
     }
     if (o->out_path != NULL) {
-        if (finish_output(f, tmp, o->out_path, rc == 0) != 0 && rc == 0) {
+        if (gear_output_finish(f, tmp, o->out_path, rc == 0) != 0 && rc == 0) {
             snprintf(msg, sizeof msg, "%s: write failed: %s", o->out_path,
                      strerror(errno));
             rc = 1;

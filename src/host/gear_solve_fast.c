@@ -3,6 +3,7 @@
  * exporter of the exact step's matrices (gear_solve_fast.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "gear_solve_fast.h"
+#include "gear_output.h"
 
 #include <errno.h>
 #include <math.h>
@@ -247,7 +248,7 @@ int gear_export_discrete(const gear_run *r, long tick_us, const char *path,
     gear_discrete_matrices m;
     char tmp[4096];
     FILE *f = stdout;
-    int err, bad;
+    int err;
     if (tick_us <= 0 || tick_us > 1000000000L) {
         snprintf(msg, GEAR_CASE_MSG,
                  "--tick-us: give the tick as a whole number of microseconds "
@@ -263,10 +264,7 @@ int gear_export_discrete(const gear_run *r, long tick_us, const char *path,
         return 2;
     }
     if (path != NULL) {
-        int fd;
-        snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", path);
-        fd = mkstemp(tmp);
-        f = fd < 0 ? NULL : fdopen(fd, "w");
+        f = gear_output_open(path, tmp, sizeof tmp);
         if (f == NULL) {
             snprintf(msg, GEAR_CASE_MSG, "%s: cannot create: %s", path,
                      strerror(errno));
@@ -274,16 +272,13 @@ int gear_export_discrete(const gear_run *r, long tick_us, const char *path,
         }
     }
     write_header(f, r, tick_us, &m);
-    bad = ferror(f) != 0 || fflush(f) != 0;
     if (path != NULL) {
-        bad |= fclose(f) != 0;
-        if (bad || rename(tmp, path) != 0) {
+        if (gear_output_finish(f, tmp, path, 1) != 0) {
             snprintf(msg, GEAR_CASE_MSG, "%s: write failed: %s", path,
                      strerror(errno));
-            unlink(tmp);
             return 1;
         }
-    } else if (bad) {
+    } else if (ferror(f) != 0 || fflush(f) != 0) {
         snprintf(msg, GEAR_CASE_MSG, "stdout: write failed: %s",
                  strerror(errno));
         return 1;

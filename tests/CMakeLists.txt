@@ -21,7 +21,7 @@ function(gear_check_test name)
   endif()
 endfunction()
 
-gear_check_test(test_core SOURCES test_core.c test_util.c LIBS gear_core)
+gear_check_test(test_model SOURCES test_model.c test_util.c LIBS gear_core)
 gear_check_test(test_float SOURCES test_float.c test_util.c LIBS gear_core_float)
 gear_check_test(test_cli SOURCES test_cli.c LIBS gear_host)
 

@@ -1,5 +1,5 @@
 /*
- * test_core.c - the double core against hand calculations, invariants and
+ * test_model.c - the double core against hand calculations, invariants and
  * the exact reference solutions (tests/data, see REFERENCE.md).
  */
 #include <check.h>
@@ -319,7 +319,7 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("core");
+    Suite *s = suite_create("model");
     TCase *tc = tcase_create("core");
     SRunner *sr;
     int failed;

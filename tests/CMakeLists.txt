@@ -23,7 +23,7 @@ endfunction()
 
 gear_check_test(test_model SOURCES test_model.c test_util.c LIBS gear_core)
 gear_check_test(test_float SOURCES test_float.c test_util.c LIBS gear_core_float)
-gear_check_test(test_cli SOURCES test_cli.c LIBS gear_host)
+gear_check_test(test_cli SOURCES test_cli.c test_gearc_run.c LIBS gear_host)
 
 # Long run at 3000 rpm: the same program against the double and float core.
 foreach(kind double float)

@@ -12,57 +12,29 @@
 #include <unistd.h>
 
 #include "gear_case.h"
+#include "test_gearc_run.h"
 
 static char dir[256];
 
 static void setup(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/gearc_cli_XXXXXX");
-    ck_assert_ptr_nonnull(mkdtemp(dir));
+    gearc_dir_make(dir, sizeof dir, "gearc_cli");
 }
 
 static void teardown(void)
 {
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    ck_assert_int_eq(system(cmd), 0);
+    gearc_dir_remove(dir);
 }
 
-/* Run gearc with args; capture stdout/stderr into files; exit code. */
 static int gearc(const char *args, char *out, size_t out_len, char *err,
                  size_t err_len)
 {
-    char cmd[4096], path[300];
-    FILE *f;
-    size_t n;
-    int status;
-    snprintf(cmd, sizeof cmd, "cd '%s' && %s %s >out.txt 2>err.txt", dir,
-             GEARC_EXE, args);
-    status = system(cmd);
-    snprintf(path, sizeof path, "%s/out.txt", dir);
-    f = fopen(path, "r");
-    n = f ? fread(out, 1, out_len - 1, f) : 0;
-    out[n] = '\0';
-    if (f)
-        fclose(f);
-    snprintf(path, sizeof path, "%s/err.txt", dir);
-    f = fopen(path, "r");
-    n = f ? fread(err, 1, err_len - 1, f) : 0;
-    err[n] = '\0';
-    if (f)
-        fclose(f);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return gearc_run(dir, args, out, out_len, err, err_len);
 }
 
 static void write_file(const char *name, const char *text)
 {
-    char path[300];
-    FILE *f;
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    f = fopen(path, "wb");
-    ck_assert_ptr_nonnull(f);
-    fputs(text, f);
-    fclose(f);
+    gearc_dir_write(dir, name, text);
 }
 
 #define MODEL                                                                  \

@@ -31,6 +31,7 @@
 #include "gear_arkode.h"
 #include "gear_case.h"
 #include "gear_run.h"
+#include "test_gearc_run.h"
 #include "test_util.h"
 
 /* ------------------------------------------------------------ helpers */
@@ -267,41 +268,18 @@ static char dir[256];
 
 static void setup(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/gearc_offline_XXXXXX");
-    ck_assert_ptr_nonnull(mkdtemp(dir));
+    gearc_dir_make(dir, sizeof dir, "gearc_offline");
 }
 
 static void teardown(void)
 {
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    ck_assert_int_eq(system(cmd), 0);
+    gearc_dir_remove(dir);
 }
 
-/* gearc ARGS in dir; stdout and stderr captured; the exit status. */
 static int gearc(const char *args, char *out, size_t out_len, char *err,
                  size_t err_len)
 {
-    char cmd[4096], path[300];
-    FILE *f;
-    size_t n;
-    int status;
-    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s >out.txt 2>err.txt", dir,
-             GEARC_EXE, args);
-    status = system(cmd);
-    snprintf(path, sizeof path, "%s/out.txt", dir);
-    f = fopen(path, "r");
-    n = f ? fread(out, 1, out_len - 1, f) : 0;
-    out[n] = '\0';
-    if (f)
-        fclose(f);
-    snprintf(path, sizeof path, "%s/err.txt", dir);
-    f = fopen(path, "r");
-    n = f ? fread(err, 1, err_len - 1, f) : 0;
-    err[n] = '\0';
-    if (f)
-        fclose(f);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return gearc_run(dir, args, out, out_len, err, err_len);
 }
 
 static int count_lines(const char *s)

@@ -3,7 +3,6 @@
  * double; the stepper that applies them (gear_discrete.h). No malloc, no
  * stdio; the step does no division. */
 #include <math.h>
-#include <string.h>
 
 #include "gear/gear.h"
 #include "gear/gear_discrete.h"
@@ -118,8 +117,8 @@ static void expm_minus_identity(double *M, int n)
     double d[NA], T[NA * NA], U[NA * NA];
     double nrm;
     int i, j, k, s = 0;
-    memset(T, 0, sizeof T);
-    memset(U, 0, sizeof U);
+    gear_zero(T, NA * NA);
+    gear_zero(U, NA * NA);
     balance(M, d, n);
     nrm = norm1(M, n);
     while (nrm > 1.0 && s < 1000) {
@@ -166,7 +165,7 @@ static void compute_exact(gear_discrete_matrices *o, double A[][GEAR_NX],
 {
     double M[NA * NA];
     int i, j;
-    memset(M, 0, sizeof M);
+    gear_zero(M, NA * NA);
     for (i = 0; i < GEAR_NX; ++i) {
         for (j = 0; j < GEAR_NX; ++j) {
             M[i * NA + j] = h * A[i][j];
@@ -302,6 +301,9 @@ double gear_discrete_spectral_radius(const gear_discrete_matrices *self)
     return gear_spectral_radius(Fz, GEAR_NZ);
 }
 
+static const gear_discrete_coef zero_coef; /* all zero (static storage) */
+static const gear_discrete zero_stepper;
+
 int gear_discrete_coef_init(gear_discrete_coef *self, const gear_params *p,
                             const gear_discrete_matrices *mats)
 {
@@ -311,7 +313,7 @@ int gear_discrete_coef_init(gear_discrete_coef *self, const gear_params *p,
     if (self == NULL || p == NULL || mats == NULL) {
         return GEAR_ERR_NULL;
     }
-    memset(self, 0, sizeof *self);
+    *self = zero_coef;
     h = mats->h;
     rho = p->rp / p->rg;
     J = p->Im + p->Ip + (p->Ig + p->IL) * rho * rho;
@@ -596,7 +598,7 @@ int gear_discrete_init_matrices(gear_discrete *self, const gear_model *m,
     if (mats->kind == GEAR_DISCRETE_RK4 && mats->h > m->h_max) {
         return GEAR_ERR_UNSTABLE_STEP;
     }
-    memset(self, 0, sizeof *self);
+    *self = zero_stepper;
     self->model = m;
     self->s = *s0;
     self->n = 0;

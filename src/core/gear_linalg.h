@@ -3,6 +3,9 @@
 #ifndef GEAR_LINALG_H
 #define GEAR_LINALG_H
 
+/* v[0..n) = 0 (the core includes no <string.h>: C99 freestanding). */
+void gear_zero(double *v, int n);
+
 /* C = A B for n x n row-major matrices; C may not alias A or B. */
 void gear_mat_mul(const double *A, const double *B, double *C, int n);
 

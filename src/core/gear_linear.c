@@ -2,7 +2,6 @@
  * in the relative coordinates of gear.h, its spectral radius, and the RK4
  * stability limit and automatic step derived from it. Init-time only. */
 #include <math.h>
-#include <string.h>
 
 #include "gear/gear.h"
 #include "gear_linalg.h"
@@ -14,8 +13,8 @@
 static void accel_rows(const gear_params *p, double a[4][GEAR_NX],
                        double b[4][3])
 {
-    memset(a, 0, sizeof(double) * 4 * GEAR_NX);
-    memset(b, 0, sizeof(double) * 4 * 3);
+    gear_zero(&a[0][0], 4 * GEAR_NX);
+    gear_zero(&b[0][0], 4 * 3);
     a[0][GEAR_X_S1] = -p->kc / p->Im;
     a[0][GEAR_X_V1] = -p->qc / p->Im;
     b[0][0] = 1.0 / p->Im;
@@ -52,8 +51,8 @@ void gear_linear_system(const gear_params *p, double A[GEAR_NX][GEAR_NX],
 {
     double a[4][GEAR_NX], b[4][3];
     accel_rows(p, a, b);
-    memset(A, 0, sizeof(double) * GEAR_NX * GEAR_NX);
-    memset(B, 0, sizeof(double) * GEAR_NX * 3);
+    gear_zero(&A[0][0], GEAR_NX * GEAR_NX);
+    gear_zero(&B[0][0], GEAR_NX * 3);
     A[GEAR_X_TH1][GEAR_X_W1] = 1.0;
     A[GEAR_X_S1][GEAR_X_V1] = 1.0;
     A[GEAR_X_D][GEAR_X_VD] = 1.0;
@@ -73,6 +72,14 @@ static double max_abs(const double *M, int n)
         m = v > m ? v : m;
     }
     return m;
+}
+
+void gear_zero(double *v, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        v[i] = 0.0;
+    }
 }
 
 void gear_mat_mul(const double *A, const double *B, double *C, int n)

@@ -21,7 +21,6 @@
  * (a few divisions, ~5-10 substeps) happens only at crossings.
  */
 #include <math.h>
-#include <string.h>
 
 #include "gear/gear.h"
 #include "gear_mesh_internal.h"
@@ -45,9 +44,11 @@
 #define MAX_ITER 60  /* regula falsi iterations per crossing */
 #define MAX_TEETH 100000
 
+static const gear_mesh_coef zero_mesh; /* all zero (static storage) */
+
 void gear_mesh_reset(gear_mesh_coef *c)
 {
-    memset(c, 0, sizeof *c);
+    *c = zero_mesh;
     c->piece = -1;
 }
 

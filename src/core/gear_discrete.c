@@ -301,9 +301,6 @@ double gear_discrete_spectral_radius(const gear_discrete_matrices *self)
     return gear_spectral_radius(Fz, GEAR_NZ);
 }
 
-static const gear_discrete_coef zero_coef; /* all zero (static storage) */
-static const gear_discrete zero_stepper;
-
 int gear_discrete_coef_init(gear_discrete_coef *self, const gear_params *p,
                             const gear_discrete_matrices *mats)
 {
@@ -313,7 +310,7 @@ int gear_discrete_coef_init(gear_discrete_coef *self, const gear_params *p,
     if (self == NULL || p == NULL || mats == NULL) {
         return GEAR_ERR_NULL;
     }
-    *self = zero_coef;
+    gear_zero_bytes(self, sizeof *self);
     h = mats->h;
     rho = p->rp / p->rg;
     J = p->Im + p->Ip + (p->Ig + p->IL) * rho * rho;
@@ -598,7 +595,7 @@ int gear_discrete_init_matrices(gear_discrete *self, const gear_model *m,
     if (mats->kind == GEAR_DISCRETE_RK4 && mats->h > m->h_max) {
         return GEAR_ERR_UNSTABLE_STEP;
     }
-    *self = zero_stepper;
+    gear_zero_bytes(self, sizeof *self);
     self->model = m;
     self->s = *s0;
     self->n = 0;

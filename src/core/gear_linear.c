@@ -82,6 +82,15 @@ void gear_zero(double *v, int n)
     }
 }
 
+void gear_zero_bytes(void *p, size_t n)
+{
+    unsigned char *b = (unsigned char *)p;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        b[i] = 0u;
+    }
+}
+
 void gear_mat_mul(const double *A, const double *B, double *C, int n)
 {
     int i, j, k;

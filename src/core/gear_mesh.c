@@ -23,6 +23,7 @@
 #include <math.h>
 
 #include "gear/gear.h"
+#include "gear_linalg.h"
 #include "gear_mesh_internal.h"
 
 #if GEAR_REAL_IS_FLOAT
@@ -44,11 +45,9 @@
 #define MAX_ITER 60  /* regula falsi iterations per crossing */
 #define MAX_TEETH 100000
 
-static const gear_mesh_coef zero_mesh; /* all zero (static storage) */
-
 void gear_mesh_reset(gear_mesh_coef *c)
 {
-    *c = zero_mesh;
+    gear_zero_bytes(c, sizeof *c);
     c->piece = -1;
 }
 

@@ -35,7 +35,7 @@ foreach(kind double float)
   target_compile_options(longrun_${kind} PRIVATE ${GEAR_TEST_FLAGS})
   target_link_libraries(longrun_${kind} PRIVATE ${lib} m)
 endforeach()
-gear_check_test(test_float_longrun SOURCES test_float_longrun.c LIBS gear_core)
+gear_check_test(test_float_longrun SOURCES test_float_longrun.c longrun_rows.c LIBS gear_core)
 target_compile_definitions(test_float_longrun PRIVATE
   LONGRUN_DOUBLE="$<TARGET_FILE:longrun_double>"
   LONGRUN_FLOAT="$<TARGET_FILE:longrun_float>")

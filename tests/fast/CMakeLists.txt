@@ -24,11 +24,12 @@ foreach(kind double float)
   target_compile_options(longrun_exact_${kind} PRIVATE ${GEAR_TEST_FLAGS})
   target_link_libraries(longrun_exact_${kind} PRIVATE ${lib} m)
 endforeach()
-gear_check_test(test_fast_longrun SOURCES test_fast_longrun.c LIBS gear_core
+gear_check_test(test_fast_longrun SOURCES test_fast_longrun.c ../longrun_rows.c LIBS gear_core
   LABELS fast)
 target_compile_definitions(test_fast_longrun PRIVATE
   LONGRUN_EXACT_DOUBLE="$<TARGET_FILE:longrun_exact_double>"
   LONGRUN_EXACT_FLOAT="$<TARGET_FILE:longrun_exact_float>"
   LONGRUN_RK4_DOUBLE="$<TARGET_FILE:longrun_double>")
+target_include_directories(test_fast_longrun PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(test_fast_longrun longrun_exact_double longrun_exact_float
   longrun_double)

@@ -14,6 +14,7 @@ set(GEAR_CORE_SOURCES
   src/core/gear_profile.c
   src/core/gear_rk4.c
   src/core/gear_rk4_events.c
+  src/core/gear_rk4_linear.c
   src/core/gear_state.c
   src/core/gear_tick.c
   src/core/gear_tick_exact.c

@@ -8,9 +8,12 @@
  * event stepper, so a linear-mesh application links neither it nor the
  * mesh; the RK4 step itself (stages, weights, compensated angle) is
  * gear_rk4_stage.h, which both include, so the event stepper never calls
- * back into this file. */
+ * back into this file. Live torques with the linear mesh (and no
+ * quadratures) take gear_rk4_advance_linear (gear_rk4_linear.c), the same
+ * step without the nonlinear mesh's and the quadratures' branches. */
 #include "gear/gear.h"
 #include "gear_corner_split.h"
+#include "gear_rk4_linear.h"
 #include "gear_rk4_stage.h"
 
 void gear_rk4_advance(gear_state *s, const gear_model *m, gear_time t,
@@ -72,6 +75,13 @@ void gear_rk4_step(gear_rk4 *self)
     gear_time t_end;
     if (m->mesh.events) {
         m->rk4_step_events(self); /* gear_rk4_step_events */
+        return;
+    }
+    if (inputs_constant(m) && gear_rk4_is_linear(m)) {
+        /* live torques, the linear mesh: the same step, specialised */
+        gear_rk4_advance_linear(&self->s, m, m->tin.value, m->tout.value,
+                                self->h_r, self->h_lo);
+        ++self->n;
         return;
     }
     if (inputs_constant(m)) { /* live torques: no time, no corners */

@@ -12,20 +12,7 @@
 #include "gear/gear.h"
 #include "gear_compensated.h"
 #include "gear_physics.h"
-
-static const gear_real SIXTH = GEAR_R(0.16666666666666666667);
-
-/* Stage point y = x + c k, written out so it stays in registers. */
-static inline void stage_point(const gear_real *x, const gear_real *k,
-                               gear_real c, gear_real *y)
-{
-    y[GEAR_X_S1] = x[GEAR_X_S1] + c * k[GEAR_X_S1];
-    y[GEAR_X_D] = x[GEAR_X_D] + c * k[GEAR_X_D];
-    y[GEAR_X_S2] = x[GEAR_X_S2] + c * k[GEAR_X_S2];
-    y[GEAR_X_V1] = x[GEAR_X_V1] + c * k[GEAR_X_V1];
-    y[GEAR_X_VD] = x[GEAR_X_VD] + c * k[GEAR_X_VD];
-    y[GEAR_X_V2] = x[GEAR_X_V2] + c * k[GEAR_X_V2];
-}
+#include "gear_rk4_linear.h"
 
 /* theta1 and w1 of a stage: only a mesh whose force depends on the pinion
  * angle reads them (theta1's own increment is formed by gear_add_angle,
@@ -36,10 +23,6 @@ static inline void stage_angle(const gear_real *x, const gear_real *k,
     y[GEAR_X_TH1] = x[GEAR_X_TH1] + c * k[GEAR_X_TH1];
     y[GEAR_X_W1] = x[GEAR_X_W1] + c * k[GEAR_X_W1];
 }
-
-/* The RK4 weights: (k1 + 2 k2 + 2 k3 + k4) / 6 of component i. */
-#define GEAR_RK4_AVG(i)                                                        \
-    (SIXTH * (k1[i] + GEAR_R(2.0) * (k2[i] + k3[i]) + k4[i]))
 
 /* 1 when both torques are constant: no time needed (the time is a double,
  * in software on a single-precision FPU). */
@@ -72,9 +55,7 @@ static void advance_with(gear_state *s, const gear_model *m,
                          gear_real h, gear_real h_lo)
 {
     const gear_real hh = GEAR_R(0.5) * h;
-    const gear_real w1 = s->x[GEAR_X_W1];
     gear_real k1[GEAR_NX], k2[GEAR_NX], k3[GEAR_NX], k4[GEAR_NX], y[GEAR_NX];
-    gear_real p, e;
 #if GEAR_NQ > 0
     gear_real f[4][GEAR_NQ];
     const int quad = m->quad != NULL;
@@ -127,20 +108,7 @@ static void advance_with(gear_state *s, const gear_model *m,
     }
 #endif
 
-    s->x[GEAR_X_S1] += h * GEAR_RK4_AVG(GEAR_X_S1);
-    s->x[GEAR_X_D] += h * GEAR_RK4_AVG(GEAR_X_D);
-    s->x[GEAR_X_S2] += h * GEAR_RK4_AVG(GEAR_X_S2);
-    s->x[GEAR_X_V1] += h * GEAR_RK4_AVG(GEAR_X_V1);
-    s->x[GEAR_X_VD] += h * GEAR_RK4_AVG(GEAR_X_VD);
-    s->x[GEAR_X_V2] += h * GEAR_RK4_AVG(GEAR_X_V2);
-    /* theta1 += h w1 + h^2/6 (a1' + a1'' + a1''') with w1 = x[4] + w1_lo:
-     * the stage rates of theta1 are w1 plus the RK4 stage increments. */
-    gear_two_prod(h, w1, &p, &e);
-    gear_add_angle(s, p,
-                   e + h * s->w1_lo + h_lo * w1 +
-                       h * h * SIXTH *
-                           (k1[GEAR_X_W1] + k2[GEAR_X_W1] + k3[GEAR_X_W1]));
-    gear_add_rate(s, h * GEAR_RK4_AVG(GEAR_X_W1));
+    gear_rk4_finish(s, k1, k2, k3, k4, h, h_lo);
 }
 
 /* One RK4 step of h (+ its compensation h_lo) from t, the torques from the

@@ -4,6 +4,7 @@
 
 #include "gear/gear_tick.h"
 #include "gear_compensated.h"
+#include "gear_rk4_linear.h"
 
 /* Past this many substeps per tick the step is refused (as the batch RK4
  * solvers refuse more than 1e9 steps per output). */
@@ -15,7 +16,31 @@ static void set_torques(gear_tick_rk4 *w, gear_real tin, gear_real tout)
     gear_rk4_inputs_changed(&w->rk);
 }
 
-static int step_rk4(gear_tick *self)
+/* The linear mesh without quadratures: gear_rk4_step's substeps
+ * (gear_rk4_advance_linear, the same bits) on a state in this frame. */
+static int step_linear(gear_tick *self)
+{
+    gear_tick_rk4 *w = self->rk;
+    const gear_model *m = w->model;
+    const gear_real tin = m->tin.value, tout = m->tout.value;
+    const gear_real h = w->rk.h_r, h_lo = w->rk.h_lo;
+    gear_state s;
+    uint32_t i;
+    GEAR_COPY_CORE(&s, &self->s);
+    for (i = 0; i < w->substeps; ++i) {
+        gear_rk4_advance_linear(&s, m, tin, tout, h, h_lo);
+    }
+    if (!gear_state_finite(&s)) {
+        return GEAR_ERR_DIVERGED;
+    }
+    GEAR_COPY_CORE(&self->s, &s);
+    w->rk.n += w->substeps;
+    ++self->n;
+    return GEAR_OK;
+}
+
+/* Any model (nonlinear mesh, quadratures): gear_rk4_step's substeps. */
+static int step_generic(gear_tick *self)
 {
     gear_tick_rk4 *w = self->rk;
     const gear_state kept = w->rk.s; /* its quadratures, if refused */
@@ -31,6 +56,16 @@ static int step_rk4(gear_tick *self)
     GEAR_COPY_CORE(&self->s, &w->rk.s);
     ++self->n;
     return GEAR_OK;
+}
+
+static int step_rk4(gear_tick *self)
+{
+    const gear_model *m = self->rk->model;
+    if (gear_rk4_is_linear(m) && m->tin.kind == GEAR_PROFILE_CONST &&
+        m->tout.kind == GEAR_PROFILE_CONST) {
+        return step_linear(self);
+    }
+    return step_generic(self);
 }
 
 int gear_tick_init_rk4(gear_tick *self, gear_tick_rk4 *work, gear_model *m,

@@ -201,6 +201,68 @@ START_TEST(rk4_tick_equals_substeps)
 }
 END_TEST
 
+#if GEAR_NQ > 0
+/* Zero integrands: a model with them steps through the generic RK4 step
+ * (gear_rk4_stage.h's advance_with), one without through the linear-mesh
+ * step (gear_rk4_advance_linear). */
+static void zero_quad(const gear_model *m, const gear_real *y, gear_real tin,
+                      gear_real tout, gear_real *f)
+{
+    int i;
+    (void)m;
+    (void)y;
+    (void)tin;
+    (void)tout;
+    for (i = 0; i < GEAR_NQ; ++i) {
+        f[i] = GEAR_R(0.0);
+    }
+}
+
+/* The linear-mesh RK4 step equals the generic one bit for bit, through
+ * gear_rk4_step (spinning at 3000 rpm, the angle wrapped every 20 ms,
+ * torques changed) and through the RK4 tick. */
+START_TEST(rk4_linear_step_equals_generic)
+{
+    static gear_tick_rk4 wl, wg;
+    gear_tick tl, tg;
+    gear_model ml, mg;
+    gear_state s0;
+    gear_rk4 rl, rg;
+    int i;
+    gear_model_init(&ml, &P);
+    gear_model_init(&mg, &P);
+    mg.quad = zero_quad;
+    gear_model_set_torques(&ml, GEAR_R(35.0), GEAR_R(70.0));
+    gear_model_set_torques(&mg, GEAR_R(35.0), GEAR_R(70.0));
+    gear_state_init(&s0, &ml, GEAR_START_REST, 314.159265358979, 0.5, 0.0);
+    gear_rk4_init(&rl, &ml, &s0, 1e-4 / 59.0, 0.0);
+    gear_rk4_init(&rg, &mg, &s0, 1e-4 / 59.0, 0.0);
+    for (i = 0; i < 30000; ++i) {
+        if (i == 12000) {
+            gear_model_set_torques(&ml, GEAR_R(-20.0), GEAR_R(3.0));
+            gear_model_set_torques(&mg, GEAR_R(-20.0), GEAR_R(3.0));
+        }
+        gear_rk4_step(&rl);
+        gear_rk4_step(&rg);
+        ck_assert_msg(same_state(&rl.s, &rg.s), "step %d", i);
+    }
+    ck_assert(rl.s.rev > 0);
+    ck_assert_int_eq(gear_tick_init_rk4(&tl, &wl, &ml, 1e-3, 0.0), GEAR_OK);
+    ck_assert_int_eq(gear_tick_init_rk4(&tg, &wg, &mg, 1e-3, 0.0), GEAR_OK);
+    ck_assert_int_eq(gear_tick_set_state(&tl, &s0), GEAR_OK);
+    ck_assert_int_eq(gear_tick_set_state(&tg, &s0), GEAR_OK);
+    for (i = 0; i < 40; ++i) {
+        const gear_real tin = (gear_real)(i < 20 ? 35.0 : -5.0);
+        ck_assert_int_eq(gear_tick_set_inputs(&tl, tin, GEAR_R(2.0)), GEAR_OK);
+        ck_assert_int_eq(gear_tick_set_inputs(&tg, tin, GEAR_R(2.0)), GEAR_OK);
+        ck_assert_int_eq(gear_tick_step(&tl), GEAR_OK);
+        ck_assert_int_eq(gear_tick_step(&tg), GEAR_OK);
+        ck_assert_msg(same_ticks(&tl, &tg), "tick %d", i);
+    }
+}
+END_TEST
+#endif
+
 /* The outputs: absolute angles and rates as gear_state_absolute gives
  * them, the mesh force as gear_model_mesh_force. */
 START_TEST(read_outputs)
@@ -265,6 +327,9 @@ int main(void)
     tcase_add_test(tc, bad_inputs_refused_state_kept);
     tcase_add_test(tc, diverging_tick_refused);
     tcase_add_test(tc, rk4_tick_equals_substeps);
+#if GEAR_NQ > 0
+    tcase_add_test(tc, rk4_linear_step_equals_generic);
+#endif
     tcase_add_test(tc, read_outputs);
 #if GEAR_REAL_IS_FLOAT
     tcase_add_test(tc, float_overflow_refused);

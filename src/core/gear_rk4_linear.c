@@ -21,6 +21,10 @@ void gear_rk4_advance_linear(gear_state *s, const gear_model *m, gear_real tin,
     const gear_real hh = GEAR_R(0.5) * h;
     const gear_real *x = s->x;
     gear_real k1[GEAR_NX], k2[GEAR_NX], k3[GEAR_NX], k4[GEAR_NX], y[GEAR_NX];
+    /* theta1 and w1 of the stages: not read by the linear mesh (their
+     * derivatives are not used) */
+    y[GEAR_X_TH1] = x[GEAR_X_TH1];
+    y[GEAR_X_W1] = x[GEAR_X_W1];
     deriv_linear(m, x, tin, tout, k1);
     stage_point(x, k1, hh, y);
     deriv_linear(m, y, tin, tout, k2);

@@ -34,7 +34,7 @@ typedef double gear_real;
 #define gear_rk4_init gear_rk4_init_flt
 #define gear_discrete_init gear_discrete_init_flt
 #define gear_discrete_init_matrices gear_discrete_init_matrices_flt
-#define gear_tick_init_table gear_tick_init_table_flt
+#define gear_tick_init_table_core gear_tick_init_table_flt
 #define gear_tick_init_rk4 gear_tick_init_rk4_flt
 #define gear_tick_table_compute gear_tick_table_compute_flt
 #endif

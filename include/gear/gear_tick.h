@@ -149,13 +149,27 @@ uint32_t gear_tick_fingerprint(const gear_params *p, uint32_t tick_us);
 int gear_tick_table_compute(gear_tick_table *tab, const gear_params *p,
                             double tick_s);
 
+/* EXACT without the fingerprint check: what gear_tick_init_table calls
+ * (out of line) once the check has passed or was not asked for. */
+int gear_tick_init_table_core(gear_tick *self, const gear_tick_table *tab);
+
 /* EXACT: start from tab at rest (zero angles, rates and twists; torques 0).
  * Only checks and pointers: no floating point beyond a few multiply-adds.
  * p, when given, must be the parameters the table was made for (its
  * fingerprint): GEAR_ERR_RANGE otherwise. GEAR_ERR_NULL; GEAR_ERR_RANGE
- * (magic: a table of the other build or format). */
-int gear_tick_init_table(gear_tick *self, const gear_tick_table *tab,
-                         const gear_params *p);
+ * (magic: a table of the other build or format). Inline, so that an
+ * application that passes p = NULL links no fingerprint code. */
+static inline int gear_tick_init_table(gear_tick *self,
+                                       const gear_tick_table *tab,
+                                       const gear_params *p)
+{
+    if (p != NULL && self != NULL && tab != NULL &&
+        tab->magic == GEAR_TICK_MAGIC &&
+        gear_tick_fingerprint(p, tab->tick_us) != tab->fingerprint) {
+        return GEAR_ERR_RANGE; /* made for other parameters or another tick */
+    }
+    return gear_tick_init_table_core(self, tab);
+}
 
 /* RK4: start over the caller's model m (initialised; mesh installed) with
  * ticks of tick_s seconds split into ceil(tick_s / h) substeps, h =

@@ -89,18 +89,13 @@ static void rest(gear_tick *self)
     self->n = 0u;
 }
 
-int gear_tick_init_table(gear_tick *self, const gear_tick_table *tab,
-                         const gear_params *p)
+int gear_tick_init_table_core(gear_tick *self, const gear_tick_table *tab)
 {
     if (self == NULL || tab == NULL) {
         return GEAR_ERR_NULL;
     }
     if (tab->magic != GEAR_TICK_MAGIC) {
         return GEAR_ERR_RANGE; /* the other build's table, or no table */
-    }
-    if (p != NULL &&
-        gear_tick_fingerprint(p, tab->tick_us) != tab->fingerprint) {
-        return GEAR_ERR_RANGE; /* made for other parameters or another tick */
     }
     rest(self);
     self->tab = tab;

@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "gear/gear.h"
+#include "gear_compensated.h"
 #include "gear_linalg.h"
 
 #define NZ 6 /* vibration subsystem: s1, d, s2, v1, vd, v2 */
@@ -91,20 +92,69 @@ void gear_zero_bytes(void *p, size_t n)
     }
 }
 
+/* P = Y T for 6 x 6 (the vibration block: the stability figures' ~1400
+ * powers at every model init), a row's six sums in registers. Every entry
+ * is the plain triple loop's sum in its order, (((+0 + Y[i][0] T[0][j]) +
+ * Y[i][1] T[1][j]) + ...) + Y[i][5] T[5][j]: bit for bit. */
+static void mat_mul6(const double *restrict Y, const double *restrict T,
+                     double *restrict P)
+{
+    int i, k;
+    for (i = 0; i < NZ; ++i) {
+        double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0, a5 = 0.0;
+        for (k = 0; k < NZ; ++k) {
+            const double y = Y[i * NZ + k];
+            const int t = k * NZ;
+            a0 += y * T[t + 0];
+            a1 += y * T[t + 1];
+            a2 += y * T[t + 2];
+            a3 += y * T[t + 3];
+            a4 += y * T[t + 4];
+            a5 += y * T[t + 5];
+        }
+        P[i * NZ + 0] = a0;
+        P[i * NZ + 1] = a1;
+        P[i * NZ + 2] = a2;
+        P[i * NZ + 3] = a3;
+        P[i * NZ + 4] = a4;
+        P[i * NZ + 5] = a5;
+    }
+}
+
+/* Row by row: each entry of the row summed over k in order from +0 (the
+ * plain triple loop's sum, bit for bit), the inner loop across the row.
+ * Terms with Y[i][k] = 0 are left out: a sum that starts at +0 is never
+ * -0 (round to nearest), so adding the zero y t (t finite) leaves it as it
+ * is. (A non-finite t has come from an overflow in its own row of an
+ * exponential, which stays non-finite and is refused by the callers'
+ * finiteness checks either way.) The exact discretisation's augmented
+ * systems are sparse (about 40 of the 289 entries of the 17 x 17 Y), so
+ * their Taylor products cost a fraction of dense ones. */
 void gear_mat_mul_top(const double *Y, const double *T, double *P, int n,
                       int nr, int eye)
 {
     int i, j, k;
+    if (n == NZ && nr == NZ) {
+        mat_mul6(Y, T, P);
+        return;
+    }
     for (i = 0; i < nr; ++i) {
+        const int p = i * n;
         for (j = 0; j < n; ++j) {
-            double s = 0.0;
-            for (k = 0; k < nr; ++k) {
-                s += Y[i * n + k] * T[k * n + j];
+            P[p + j] = 0.0;
+        }
+        for (k = 0; k < nr; ++k) {
+            const double y = Y[p + k];
+            const int t = k * n;
+            if (!(y < 0.0) && !(y > 0.0) && !isnan(y)) {
+                continue; /* a zero term: the sum unchanged (above) */
             }
-            if (eye && j >= nr) {
-                s += Y[i * n + j];
+            for (j = 0; j < n; ++j) {
+                P[p + j] += y * T[t + j];
             }
-            P[i * n + j] = s;
+        }
+        for (j = nr; eye && j < n; ++j) {
+            P[p + j] += Y[p + j];
         }
     }
 }
@@ -114,14 +164,17 @@ void gear_mat_mul(const double *A, const double *B, double *C, int n)
     gear_mat_mul_top(A, B, C, n, n, 0);
 }
 
-double gear_spectral_radius(const double *M, int n)
+/* Gelfand's formula for an n x n M (1 <= n <= GEAR_NX); inlined with n
+ * constant for the vibration block (6 x 6: the stability figures' many
+ * calls), the same operations in the same order either way. */
+GEAR_INLINE double spectral_radius_of(const double *M, int n)
 {
     /* rho = lim ||M^k||^(1/k), k = 2^m: square, normalise, and sum the logs
      * of the norms with weights 2^-i. */
     double X[GEAR_NX * GEAR_NX], Y[GEAR_NX * GEAR_NX];
     double norm = max_abs(M, n), log_rho, weight = 1.0;
     int i, j;
-    if (n < 1 || n > GEAR_NX || !(norm > 0.0) || !isfinite(norm)) {
+    if (!(norm > 0.0) || !isfinite(norm)) {
         return isfinite(norm) ? 0.0 : norm;
     }
     log_rho = log(norm);
@@ -141,6 +194,15 @@ double gear_spectral_radius(const double *M, int n)
         }
     }
     return exp(log_rho);
+}
+
+double gear_spectral_radius(const double *M, int n)
+{
+    if (n < 1 || n > GEAR_NX) {
+        const double norm = n < 1 ? 0.0 : max_abs(M, n);
+        return isfinite(norm) ? 0.0 : norm;
+    }
+    return n == NZ ? spectral_radius_of(M, NZ) : spectral_radius_of(M, n);
 }
 
 /* The vibration subsystem (no rigid-body integrators) of A. */

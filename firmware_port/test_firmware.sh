@@ -282,6 +282,9 @@ main() {
     check "nm min_rk4_m4f_float: no nonlinear-mesh code" \
         nm_absent "$B/gear_fw_min_rk4_m4f_float.elf" \
         "gear_mesh_force_nl|gear_mesh_static_deflection|gear_mesh_event_[a-z_]+|gear_mesh_indicators|gear_mesh_table_[a-z_]+|gear_rk4_step_events|gear_model_set_mesh|gear_mesh_piece|gear_mesh_stiffness"
+    check "nm min_rk4_m4f_float: no generic RK4 step, profiles or initial-state code" \
+        nm_absent "$B/gear_fw_min_rk4_m4f_float.elf" \
+        "gear_rk4_step|gear_rk4_advance|advance_with|gear_rk4_stage_advance|gear_profile_eval|gear_profile_next_corner|gear_model_next_corner|gear_model_torques|gear_state_init(_flt)?|gear_steady_deflections|sin|floor"
     check "CMake package installed from a cross build (core only), found by a firmware project, runs" \
         cross_package
     for v in m4f_float m3_double; do

@@ -36,6 +36,7 @@ typedef double gear_real;
 #define gear_discrete_init_matrices gear_discrete_init_matrices_flt
 #define gear_tick_init_table_core gear_tick_init_table_flt
 #define gear_tick_init_rk4 gear_tick_init_rk4_flt
+#define gear_tick_init_rk4_linear gear_tick_init_rk4_linear_flt
 #define gear_tick_table_compute gear_tick_table_compute_flt
 #endif
 

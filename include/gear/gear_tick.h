@@ -21,8 +21,10 @@
  *          substeps of the core's stepper (events located and split as in
  *          gear_rk4_step), over a caller-owned gear_model.
  * An application that calls only the EXACT functions links no RK4, no
- * nonlinear mesh and no stability guard (function and data sections with
- * --gc-sections, as every embedded toolchain links).
+ * nonlinear mesh and no stability guard; one that starts its RK4 tick with
+ * gear_tick_init_rk4_linear links only the linear-mesh RK4 step (function
+ * and data sections with --gc-sections, as every embedded toolchain
+ * links).
  *
  * Units: SI. Torques N m; angles rad; rates rad/s; mesh deflection m (the
  * line of action, rp th2 - rg th3); mesh force N (k_mb d + q_mb d', the
@@ -178,6 +180,16 @@ static inline int gear_tick_init_table(gear_tick *self,
  * 1e9 substeps); GEAR_ERR_UNSTABLE_STEP (h above m->h_max). */
 int gear_tick_init_rk4(gear_tick *self, gear_tick_rk4 *work, gear_model *m,
                        double tick_s, double h_substep);
+
+/* RK4 for the linear mesh only (no gear_model_set_mesh, no quadratures):
+ * as gear_tick_init_rk4, bit for bit, but an application that starts its
+ * RK4 tick only this way links none of the generic RK4 step (profiles,
+ * corners, nonlinear mesh, quadratures): its substeps are
+ * gear_rk4_advance_linear's. GEAR_ERR_RANGE for a model with a mesh or
+ * quadratures (and from gear_tick_step, nothing changed, if the model has
+ * been given one since); else as gear_tick_init_rk4. */
+int gear_tick_init_rk4_linear(gear_tick *self, gear_tick_rk4 *work,
+                              gear_model *m, double tick_s, double h_substep);
 
 /* The state as a gear_state (its quadratures: an RK4 tick's, else 0). */
 void gear_tick_get_state(const gear_tick *self, gear_state *out);

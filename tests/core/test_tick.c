@@ -201,6 +201,65 @@ START_TEST(rk4_tick_equals_substeps)
 }
 END_TEST
 
+/* n ticks of a and b with the same torques (tin_a for the first half,
+ * then tin_b; tout): the same state after each, bit for bit. */
+static void same_ticks_run(gear_tick *a, gear_tick *b, int n, gear_real tin_a,
+                           gear_real tin_b, gear_real tout)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        const gear_real tin = i < n / 2 ? tin_a : tin_b;
+        ck_assert_int_eq(gear_tick_set_inputs(a, tin, tout), GEAR_OK);
+        ck_assert_int_eq(gear_tick_set_inputs(b, tin, tout), GEAR_OK);
+        ck_assert_int_eq(gear_tick_step(a), GEAR_OK);
+        ck_assert_int_eq(gear_tick_step(b), GEAR_OK);
+        ck_assert_msg(same_ticks(a, b), "tick %d", i);
+    }
+}
+
+/* The linear-only RK4 init: the same ticks as gear_tick_init_rk4, bit for
+ * bit; a model with a mesh refused at init, and at the step when it gets
+ * one afterwards (the state kept). */
+START_TEST(rk4_linear_init_equals_generic_init)
+{
+    static gear_tick_rk4 wl, wg;
+    gear_tick tl, tg;
+    gear_model ml, mg;
+    gear_mesh mesh;
+    gear_state kept;
+    gear_model_init(&ml, &P);
+    gear_model_init(&mg, &P);
+    ck_assert_int_eq(gear_tick_init_rk4_linear(&tl, &wl, &ml, 1e-3, 0.0),
+                     GEAR_OK);
+    ck_assert_int_eq(gear_tick_init_rk4(&tg, &wg, &mg, 1e-3, 0.0), GEAR_OK);
+    ck_assert_uint_eq(wl.substeps, wg.substeps);
+    ck_assert(wl.rk.h_r == wg.rk.h_r && wl.rk.h_lo == wg.rk.h_lo);
+    ck_assert(same_ticks(&tl, &tg));
+    same_ticks_run(&tl, &tg, 30, GEAR_R(35.0), GEAR_R(-8.0), GEAR_R(1.5));
+    ck_assert_int_eq(gear_tick_init_rk4_linear(&tl, &wl, &ml, 0.0, 0.0),
+                     GEAR_ERR_STEP);
+    ck_assert_int_eq(gear_tick_init_rk4_linear(&tl, &wl, &ml, 1e-3, 1e-3),
+                     GEAR_ERR_UNSTABLE_STEP);
+    ck_assert_int_eq(gear_tick_init_rk4_linear(NULL, &wl, &ml, 1e-3, 0.0),
+                     GEAR_ERR_NULL);
+    memset(&mesh, 0, sizeof mesh);
+    mesh.backlash_m = 1e-5;
+    ck_assert_int_eq(gear_model_set_mesh(&mg, &mesh), GEAR_OK);
+    ck_assert_int_eq(gear_tick_init_rk4_linear(&tg, &wg, &mg, 1e-3, 0.0),
+                     GEAR_ERR_RANGE);
+    ck_assert_int_eq(gear_tick_init_rk4_linear(&tl, &wl, &ml, 1e-3, 0.0),
+                     GEAR_OK);
+    ck_assert_int_eq(gear_tick_set_inputs(&tl, GEAR_R(35.0), GEAR_R(0.0)),
+                     GEAR_OK);
+    ck_assert_int_eq(gear_tick_step(&tl), GEAR_OK);
+    ck_assert_int_eq(gear_model_set_mesh(&ml, &mesh), GEAR_OK);
+    kept = tick_state(&tl);
+    ck_assert_int_eq(gear_tick_step(&tl), GEAR_ERR_RANGE);
+    ck_assert(same_tick(&tl, &kept));
+    ck_assert_uint_eq(tl.n, 1u);
+}
+END_TEST
+
 #if GEAR_NQ > 0
 /* Zero integrands: a model with them steps through the generic RK4 step
  * (gear_rk4_stage.h's advance_with), one without through the linear-mesh
@@ -251,14 +310,7 @@ START_TEST(rk4_linear_step_equals_generic)
     ck_assert_int_eq(gear_tick_init_rk4(&tg, &wg, &mg, 1e-3, 0.0), GEAR_OK);
     ck_assert_int_eq(gear_tick_set_state(&tl, &s0), GEAR_OK);
     ck_assert_int_eq(gear_tick_set_state(&tg, &s0), GEAR_OK);
-    for (i = 0; i < 40; ++i) {
-        const gear_real tin = (gear_real)(i < 20 ? 35.0 : -5.0);
-        ck_assert_int_eq(gear_tick_set_inputs(&tl, tin, GEAR_R(2.0)), GEAR_OK);
-        ck_assert_int_eq(gear_tick_set_inputs(&tg, tin, GEAR_R(2.0)), GEAR_OK);
-        ck_assert_int_eq(gear_tick_step(&tl), GEAR_OK);
-        ck_assert_int_eq(gear_tick_step(&tg), GEAR_OK);
-        ck_assert_msg(same_ticks(&tl, &tg), "tick %d", i);
-    }
+    same_ticks_run(&tl, &tg, 40, GEAR_R(35.0), GEAR_R(-5.0), GEAR_R(2.0));
 }
 END_TEST
 #endif
@@ -327,6 +379,7 @@ int main(void)
     tcase_add_test(tc, bad_inputs_refused_state_kept);
     tcase_add_test(tc, diverging_tick_refused);
     tcase_add_test(tc, rk4_tick_equals_substeps);
+    tcase_add_test(tc, rk4_linear_init_equals_generic_init);
 #if GEAR_NQ > 0
     tcase_add_test(tc, rk4_linear_step_equals_generic);
 #endif

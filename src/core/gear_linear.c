@@ -182,7 +182,11 @@ GEAR_INLINE double spectral_radius_of(const double *M, int n)
         X[j] = M[j] / norm;
     }
     for (i = 1; i <= GEAR_SPECTRAL_SQUARINGS; ++i) {
-        gear_mat_mul(X, X, Y, n);
+        if (n == NZ) {
+            mat_mul6(X, X, Y); /* what gear_mat_mul does for 6 x 6 */
+        } else {
+            gear_mat_mul(X, X, Y, n);
+        }
         norm = max_abs(Y, n);
         if (!(norm > 0.0)) {
             return 0.0; /* nilpotent */
@@ -196,13 +200,21 @@ GEAR_INLINE double spectral_radius_of(const double *M, int n)
     return exp(log_rho);
 }
 
+/* The vibration block's radius: the stability figures call it alone, so
+ * that an application that only initialises models links neither the
+ * general n x n radius nor the general product (flash). */
+static GEAR_NOINLINE double spectral_radius6(const double *M)
+{
+    return spectral_radius_of(M, NZ);
+}
+
 double gear_spectral_radius(const double *M, int n)
 {
     if (n < 1 || n > GEAR_NX) {
         const double norm = n < 1 ? 0.0 : max_abs(M, n);
         return isfinite(norm) ? 0.0 : norm;
     }
-    return n == NZ ? spectral_radius_of(M, NZ) : spectral_radius_of(M, n);
+    return n == NZ ? spectral_radius6(M) : spectral_radius_of(M, n);
 }
 
 /* The vibration subsystem (no rigid-body integrators) of A. */
@@ -220,19 +232,19 @@ static void vibration_block(const gear_params *p, double Az[NZ * NZ])
     }
 }
 
-/* R = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 by Horner. */
-static void rk4_amplification(const double *A, double h, double *R, int n)
+/* R = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 by Horner (6 x 6). */
+static void rk4_amplification(const double *A, double h, double *R)
 {
-    double T[GEAR_NX * GEAR_NX];
+    double T[NZ * NZ];
     int i, j, k;
-    for (j = 0; j < n * n; ++j) {
-        R[j] = (j % (n + 1) == 0) ? 1.0 : 0.0;
+    for (j = 0; j < NZ * NZ; ++j) {
+        R[j] = (j % (NZ + 1) == 0) ? 1.0 : 0.0;
     }
     for (k = 4; k >= 1; --k) {
         /* R <- I + (h/k) A R */
-        gear_mat_mul(A, R, T, n);
-        for (i = 0; i < n * n; ++i) {
-            R[i] = T[i] * (h / (double)k) + ((i % (n + 1) == 0) ? 1.0 : 0.0);
+        mat_mul6(A, R, T);
+        for (i = 0; i < NZ * NZ; ++i) {
+            R[i] = T[i] * (h / (double)k) + ((i % (NZ + 1) == 0) ? 1.0 : 0.0);
         }
     }
 }
@@ -240,8 +252,8 @@ static void rk4_amplification(const double *A, double h, double *R, int n)
 static double vibration_rk4_radius(const double *Az, double h)
 {
     double R[NZ * NZ];
-    rk4_amplification(Az, h, R, NZ);
-    return gear_spectral_radius(R, NZ);
+    rk4_amplification(Az, h, R);
+    return spectral_radius6(R);
 }
 
 double gear_rk4_amplification_radius(const gear_params *p, double h)
@@ -259,7 +271,7 @@ void gear_stability_figures(const gear_params *p, double *lambda_max,
     double Az[NZ * NZ], lo = 0.0, hi;
     int i;
     vibration_block(p, Az);
-    *lambda_max = gear_spectral_radius(Az, NZ);
+    *lambda_max = spectral_radius6(Az);
     if (!(*lambda_max > 0.0)) {
         *h_max = HUGE_VAL; /* no vibration dynamics: any step is stable */
         return;
@@ -295,7 +307,7 @@ double gear_fast_mode_damping(const gear_params *p, double lambda_max)
     for (i = 0; i < NZ; ++i) {
         Az[i * NZ + i] += lambda_max;
     }
-    rho = gear_spectral_radius(Az, NZ) / lambda_max;
+    rho = spectral_radius6(Az) / lambda_max;
     zeta = 1.0 - 0.5 * rho * rho;
     return zeta < 1e-9 ? 1e-9 : (zeta > 0.5 ? 0.5 : zeta);
 }

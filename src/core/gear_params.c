@@ -5,18 +5,22 @@
 
 void gear_params_table1(gear_params *p)
 {
-    p->Im = 0.0012;
-    p->Ip = 0.0012;
-    p->Ig = 0.0020;
-    p->IL = 0.0016;
-    p->kc = 163.33;
-    /* Table 1 (the text's 0.006 is a typo: docs/MODEL_NOTES.md item 3) */
-    p->qc = 0.06;
-    p->kmb = 485303730.0;
-    p->qmb = 9429.55;
-    p->rp = 0.015;
-    p->rg = 0.03;
-    p->fc = 2333.33; /* T_in / r_p */
+    /* one copy of a const table (flash: its 88 bytes, not 11 stores) */
+    static const gear_params table1 = {
+        .Im = 0.0012,
+        .Ip = 0.0012,
+        .Ig = 0.0020,
+        .IL = 0.0016,
+        .kc = 163.33,
+        /* Table 1 (the text's 0.006 is a typo: docs/MODEL_NOTES.md item 3) */
+        .qc = 0.06,
+        .kmb = 485303730.0,
+        .qmb = 9429.55,
+        .rp = 0.015,
+        .rg = 0.03,
+        .fc = 2333.33, /* T_in / r_p */
+    };
+    *p = table1;
 }
 
 static int all_finite(const gear_params *p)

@@ -142,7 +142,7 @@ echo "   model RAM (float) $ram B <= 256:     $(verdict "$ram" 256)"
 
 # --- issue 11's figures, one line each: figure: NAME = VALUE UNIT (target T) ---
 for img in min_exact_m4f_float min_exact_m3_float min_exact_m0p_float \
-    min_params_m4f_float min_params_m0p_float; do
+    min_params_m4f_float min_params_m0p_float min_rk4_m4f_float; do
     "$FW/run_qemu.sh" --icount "$B/gear_fw_$img.elf" 2>/dev/null >"$B/bench_$img.txt"
 done
 get() { sed -n "s/^bench: $2=//p" "$B/bench_$1.txt"; }
@@ -158,6 +158,10 @@ figure m4f_float_exact_tick_worst "$(get m4f_float instr_exact_tick_far)" instru
 figure m4f_float_rk4_step "$ff" instructions "<= 380"
 figure m4f_float_exact_app_core_flash "$(sz min_exact_m4f_float)" bytes "<= 1024"
 figure m4f_float_rk4_linear_app_core_flash "$(sz min_rk4_m4f_float)" bytes "<= 4096"
+figure m4f_float_rk4_linear_init_from_params "$(get min_rk4_m4f_float min_rk4_init)" instructions "none (gear_model_init's stability guard, soft double)"
+figure m4f_float_rk4_linear_init_from_params_stack "$(get min_rk4_m4f_float stack_min_rk4_init)" bytes "none"
+figure m4f_float_rk4_linear_tick_1ms "$(get min_rk4_m4f_float min_rk4_tick)" instructions "none (587 substeps)"
+figure m4f_float_rk4_linear_stack_tick "$(get min_rk4_m4f_float stack_min_rk4_tick)" bytes "none"
 figure m4f_float_exact_app_static_ram "$(probe_size float gear_probe_tick)" bytes "<= 96"
 figure m4f_float_exact_init_from_table "$(get min_exact_m4f_float min_exact_init)" instructions "none (pointers only)"
 figure m4f_float_init_from_params "$(sed -n 's/^bench: instr_exact_init=//p' "$B/bench_m4f_float.txt")" instructions "<= 2000000"
@@ -239,7 +243,10 @@ table="$B/firmware_table.md"
     echo "(M0+); with the table from parameters: $(sz min_params_m4f_float) B (M4F; plus"
     echo "libgcc's soft double and libm's ldexp). RAM: \`gear_tick\` ${a#*|} B (the"
     echo "table is const, in flash). RK4 substep (M4F float): $ff instructions; core"
-    echo "flash of a linear RK4 app (\`min/min_rk4.c\`): $(sz min_rk4_m4f_float) B."
+    echo "flash of a linear RK4 app (\`min/min_rk4.c\`): $(sz min_rk4_m4f_float) B; its boot"
+    echo "(\`gear_model_init\` + \`gear_tick_init_rk4_linear\`: the stability guard in"
+    echo "software double) takes $(num "$(get min_rk4_m4f_float min_rk4_init)") instructions and $(get min_rk4_m4f_float stack_min_rk4_init) B of stack,"
+    echo "a 1 ms tick $(num "$(get min_rk4_m4f_float min_rk4_tick)") instructions ($(get min_rk4_m4f_float stack_min_rk4_tick) B of stack)."
     echo "ISR: \`set_inputs\`, \`step\` and \`read\` are bounded (no data-dependent loop)"
     echo "and may run in an interrupt handler; the init calls may not (the table"
     echo "from parameters takes $(num "$(get min_params_m4f_float min_params_init)") instructions on the M4F)."

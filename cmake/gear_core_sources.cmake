@@ -19,4 +19,5 @@ set(GEAR_CORE_SOURCES
   src/core/gear_tick.c
   src/core/gear_tick_exact.c
   src/core/gear_tick_rk4.c
+  src/core/gear_tick_rk4_table.c
   src/core/gear_tick_table.c)

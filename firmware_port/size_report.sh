@@ -142,7 +142,7 @@ echo "   model RAM (float) $ram B <= 256:     $(verdict "$ram" 256)"
 
 # --- issue 11's figures, one line each: figure: NAME = VALUE UNIT (target T) ---
 for img in min_exact_m4f_float min_exact_m3_float min_exact_m0p_float \
-    min_params_m4f_float min_params_m0p_float min_rk4_m4f_float; do
+    min_params_m4f_float min_params_m0p_float min_rk4_m4f_float min_rk4_table_m4f_float; do
     "$FW/run_qemu.sh" --icount "$B/gear_fw_$img.elf" 2>/dev/null >"$B/bench_$img.txt"
 done
 get() { sed -n "s/^bench: $2=//p" "$B/bench_$1.txt"; }
@@ -162,6 +162,9 @@ figure m4f_float_rk4_linear_init_from_params "$(get min_rk4_m4f_float min_rk4_in
 figure m4f_float_rk4_linear_init_from_params_stack "$(get min_rk4_m4f_float stack_min_rk4_init)" bytes "none"
 figure m4f_float_rk4_linear_tick_1ms "$(get min_rk4_m4f_float min_rk4_tick)" instructions "none (587 substeps)"
 figure m4f_float_rk4_linear_stack_tick "$(get min_rk4_m4f_float stack_min_rk4_tick)" bytes "none"
+figure m4f_float_rk4_table_app_core_flash "$(sz min_rk4_table_m4f_float)" bytes "<= 4096 (linear RK4 app from gearc_tick_rk4_table)"
+figure m4f_float_rk4_table_init "$(get min_rk4_table_m4f_float min_rk4_table_init)" instructions "none (copies only)"
+figure m4f_float_rk4_table_init_stack "$(get min_rk4_table_m4f_float stack_min_rk4_table_init)" bytes "none"
 figure m4f_float_exact_app_static_ram "$(probe_size float gear_probe_tick)" bytes "<= 96"
 figure m4f_float_exact_init_from_table "$(get min_exact_m4f_float min_exact_init)" instructions "none (pointers only)"
 figure m4f_float_init_from_params "$(sed -n 's/^bench: instr_exact_init=//p' "$B/bench_m4f_float.txt")" instructions "<= 2000000"
@@ -247,6 +250,9 @@ table="$B/firmware_table.md"
     echo "(\`gear_model_init\` + \`gear_tick_init_rk4_linear\`: the stability guard in"
     echo "software double) takes $(num "$(get min_rk4_m4f_float min_rk4_init)") instructions and $(get min_rk4_m4f_float stack_min_rk4_init) B of stack,"
     echo "a 1 ms tick $(num "$(get min_rk4_m4f_float min_rk4_tick)") instructions ($(get min_rk4_m4f_float stack_min_rk4_tick) B of stack)."
+    echo "From the table \`gearc --export-discrete\` writes (\`gearc_tick_rk4_table\`:"
+    echo "coefficients and substep checked on the host; \`gear_tick_init_rk4_table\`,"
+    echo "\`min/min_rk4_table.c\`): core flash $(sz min_rk4_table_m4f_float) B, boot $(num "$(get min_rk4_table_m4f_float min_rk4_table_init)") instructions, the same ticks."
     echo "ISR: \`set_inputs\`, \`step\` and \`read\` are bounded (no data-dependent loop)"
     echo "and may run in an interrupt handler; the init calls may not (the table"
     echo "from parameters takes $(num "$(get min_params_m4f_float min_params_init)") instructions on the M4F)."

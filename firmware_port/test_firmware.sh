@@ -127,6 +127,14 @@ HELPERS='__aeabi_[a-z0-9]+|__(add|sub|mul|div|neg|cmp|unord|eq|ne|lt|le|gt|ge|fi
 FORBIDDEN='malloc|calloc|realloc|free|aligned_alloc|[a-z]*printf|[a-z]*scanf|puts|fputs|putc|putchar|fputc|getc|getchar|fgetc|fgets|gets|fopen|fdopen|freopen|fclose|fread|fwrite|fflush|fseek|ftell|rewind|perror|setvbuf|remove|rename|tmpfile|stdin|stdout|stderr|_impure_ptr|__assert_func|__assert_fail|abort|exit|_exit|atexit|_sbrk|sbrk|_write|_read|time|clock|getenv|system'
 
 # nm_absent IMAGE REGEX: no symbol of the linked image matches REGEX.
+# the state hash after min_rk4's run, from parameters and from the table
+same_rk4_hash() {
+    a="$("$FW/run_qemu.sh" "$B/gear_fw_min_rk4_m4f_float.elf" 2>&1 | sed -n 's/^bench: min_rk4_state_hash=//p')"
+    b="$("$FW/run_qemu.sh" "$B/gear_fw_min_rk4_table_m4f_float.elf" 2>&1 | sed -n 's/^bench: min_rk4_state_hash=//p')"
+    echo "state hash: parameters $a, table $b"
+    [ -n "$a" ] && [ "$a" = "$b" ]
+}
+
 nm_absent() {
     found="$(arm-none-eabi-nm "$1" | awk '{print $NF}' | grep -Ex "$2" | sort -u)"
     echo "symbols: $(arm-none-eabi-nm "$1" | grep -c ' [Tt] ') functions"
@@ -270,7 +278,7 @@ main() {
             "$CMP" norm "$OUT/tick_accuracy_$r.csv" "$OUT/tick_accuracy_double.csv" 1e-6
     done
     for img in min_exact_m4f_float min_exact_m3_float min_exact_m0p_float min_rk4_m4f_float \
-        min_params_m4f_float min_params_m0p_float; do
+        min_rk4_table_m4f_float min_params_m4f_float min_params_m0p_float; do
         check "minimal app $img runs (README's firmware example)" sh -c \
             "\"$FW/run_qemu.sh\" \"$B/gear_fw_$img.elf\" 2>&1 | grep -q ': ok'"
     done
@@ -285,6 +293,11 @@ main() {
     check "nm min_rk4_m4f_float: no generic RK4 step, profiles or initial-state code" \
         nm_absent "$B/gear_fw_min_rk4_m4f_float.elf" \
         "gear_rk4_step|gear_rk4_advance|advance_with|gear_rk4_stage_advance|gear_profile_eval|gear_profile_next_corner|gear_model_next_corner|gear_model_torques|gear_state_init(_flt)?|gear_steady_deflections|sin|floor"
+    check "min_rk4_table (gearc_tick_rk4_table) ticks = min_rk4 (parameters), bit for bit" \
+        same_rk4_hash
+    check "nm min_rk4_table_m4f_float: no model init, validation, stability guard, libm, __aeabi_d*" \
+        nm_absent "$B/gear_fw_min_rk4_table_m4f_float.elf" \
+        "gear_model_init(_flt)?|gear_params_validate|gear_stability_figures|gear_spectral_radius|spectral_radius6|gear_fast_mode_damping|gear_linear_system|gear_auto_step|gear_tick_init_rk4(_linear)?(_flt)?|gear_tick_fingerprint|gear_rk4_step|advance_with|__aeabi_(d[a-z0-9]*|[a-z0-9]*2d|l2d|ul2d)|__[a-z]*df[0-9]?|${MATHFN}"
     check "CMake package installed from a cross build (core only), found by a firmware project, runs" \
         cross_package
     for v in m4f_float m3_double; do

@@ -318,6 +318,59 @@ static const gear_tick_table gearc_tick_table = {
     .kmb = 485303730.0,
     .qmb = 9429.55};
 #endif
+
+/* The linear RK4 tick's table: gear_tick_init_rk4_table(
+ * &tick, &work, &model, &gearc_tick_rk4_table, &params); the
+ * model's coefficients and the guard's substep from the host. */
+#if GEAR_REAL_IS_FLOAT
+static const gear_tick_rk4_table gearc_tick_rk4_table = {
+    .magic = 0x52340104u,
+    .fingerprint = 0x08d44eacu,
+    .tick_us = 1000u,
+    .substeps = 587u,
+    .h_s = 1.7035775127768313e-06,
+    .h = 1.7035775e-06f,
+    .h_lo = 3.102818e-14f,
+    .torque_max = 1000000.0f,
+    .rho = 0.5f,
+    .inv_rg = 33.333332f,
+    .inv_Im = 833.3333f,
+    .inv_Ip = 833.3333f,
+    .inv_Ig = 500.0f,
+    .inv_IL = 625.0f,
+    .kc = 163.33f,
+    .qc = 0.06f,
+    .kmb = 485303740.0f,
+    .qmb = 9429.55f,
+    .rp = 0.015f,
+    .rg = 0.03f,
+    .fc_rp = 34.99995f,
+    .fc_rg = 69.9999f};
+#else
+static const gear_tick_rk4_table gearc_tick_rk4_table = {
+    .magic = 0x52340108u,
+    .fingerprint = 0x08d44eacu,
+    .tick_us = 1000u,
+    .substeps = 587u,
+    .h_s = 1.7035775127768313e-06,
+    .h = 1.7035775127768313e-06,
+    .h_lo = 0.0,
+    .torque_max = 1000000.0,
+    .rho = 0.5,
+    .inv_rg = 33.333333333333336,
+    .inv_Im = 833.3333333333334,
+    .inv_Ip = 833.3333333333334,
+    .inv_Ig = 500.0,
+    .inv_IL = 625.0,
+    .kc = 163.33,
+    .qc = 0.06,
+    .kmb = 485303730.0,
+    .qmb = 9429.55,
+    .rp = 0.015,
+    .rg = 0.03,
+    .fc_rp = 34.99995,
+    .fc_rg = 69.9999};
+#endif
 #endif /* GEAR_TICK_H */
 
 #endif /* GEARC_DISCRETE_TICK_H */

@@ -6,19 +6,54 @@
  * profiles and no initial-state code (nm checks in `make firmware-test`).
  * `make firmware` measures its boot (model + tick init: instructions,
  * stack) and its 1 ms tick. Output: "min-rk4: ok" and, under -icount, the
- * bench lines.
+ * bench lines (and the state's hash after the run).
+ *
+ * With MIN_RK4_TABLE (min_rk4_table.c) the same app starts from the table
+ * gearc --export-discrete wrote (gear_table1_tick_1ms.h:
+ * gearc_tick_rk4_table, the model's coefficients and the substep checked by
+ * the stability guard on the host): no math at boot. That image must link
+ * no gear_model_init, no stability guard, no validation, no libm and no
+ * __aeabi_d* helper (nm checks), and print the same state hash (its ticks
+ * are this app's, bit for bit).
  */
 #include <stdint.h>
 
 #include "gear/gear_tick.h"
+#ifdef MIN_RK4_TABLE
+#include "gear_table1_tick_1ms.h"
+#define MIN_NAME(s) "min_rk4_table" s
+#else
+#define MIN_NAME(s) "min_rk4" s
+#endif
 #include "mps2.h"
 
 #define MIN_PAINT 4096u
 
-static gear_params p;
 static gear_model m;
 static gear_tick_rk4 work;
 static gear_tick tk;
+
+/* FNV-1a of the tick's state bytes: min_rk4_table.c must print the same. */
+static uint32_t state_hash(const gear_tick_state *s)
+{
+    const unsigned char *b = (const unsigned char *)s;
+    uint32_t h = 2166136261u;
+    uint32_t i;
+    for (i = 0u; i < (uint32_t)sizeof *s; ++i) {
+        h = (h ^ b[i]) * 16777619u;
+    }
+    return h;
+}
+
+#ifdef MIN_RK4_TABLE
+/* The boot: the tick from the table (copies only). */
+static int min_rk4_boot(void)
+{
+    return gear_tick_init_rk4_table(&tk, &work, &m, &gearc_tick_rk4_table,
+                                    NULL);
+}
+#else
+static gear_params p;
 
 /* The boot: the model from the parameters, the tick over it. */
 static int min_rk4_boot(void)
@@ -29,6 +64,7 @@ static int min_rk4_boot(void)
     }
     return err;
 }
+#endif
 
 int main(void)
 {
@@ -39,15 +75,17 @@ int main(void)
     int err;
     mps2_systick_start(MPS2_CORE_HZ, 1000u);
     calib = mps2_icount_calib();
+#ifndef MIN_RK4_TABLE
     gear_params_table1(&p);
+#endif
     c0 = mps2_systick_cycles();
     err = min_rk4_boot();
-    mps2_icount_line("min_rk4_init", mps2_systick_cycles() - c0, 1u, calib);
+    mps2_icount_line(MIN_NAME("_init"), mps2_systick_cycles() - c0, 1u, calib);
     sp = mps2_sp();
     mps2_stack_paint(sp, MIN_PAINT);
     (void)min_rk4_boot();
     used = mps2_stack_used(sp, MIN_PAINT);
-    mps2_bench_line_u32("stack_min_rk4_init", used);
+    mps2_bench_line_u32("stack_" MIN_NAME("_init"), used);
     if (err != GEAR_OK ||
         gear_tick_set_inputs(&tk, GEAR_R(35.0), GEAR_R(0.0)) != GEAR_OK) {
         mps2_sh_write0("min-rk4: FAIL init\n");
@@ -57,7 +95,7 @@ int main(void)
         c0 = mps2_systick_cycles();
         err = gear_tick_step(&tk);
         if (i == 9u) {
-            mps2_icount_line("min_rk4_tick", mps2_systick_cycles() - c0, 1u,
+            mps2_icount_line(MIN_NAME("_tick"), mps2_systick_cycles() - c0, 1u,
                              calib);
         }
         if (err != GEAR_OK) {
@@ -69,8 +107,9 @@ int main(void)
     mps2_stack_paint(sp, MIN_PAINT);
     (void)gear_tick_step(&tk);
     used = mps2_stack_used(sp, MIN_PAINT);
-    mps2_bench_line_u32("stack_min_rk4_tick", used);
+    mps2_bench_line_u32("stack_" MIN_NAME("_tick"), used);
     gear_tick_read(&tk, &out);
+    mps2_bench_line_u32("min_rk4_state_hash", state_hash(&tk.s));
     mps2_sh_write0(out.omega[0] > GEAR_R(0.0) ? "min-rk4: ok\n"
                                               : "min-rk4: FAIL\n");
     mps2_sh_exit(out.omega[0] > GEAR_R(0.0) ? 0 : 1);

@@ -38,6 +38,8 @@ typedef double gear_real;
 #define gear_tick_init_rk4 gear_tick_init_rk4_flt
 #define gear_tick_init_rk4_linear gear_tick_init_rk4_linear_flt
 #define gear_tick_table_compute gear_tick_table_compute_flt
+#define gear_tick_rk4_table_compute gear_tick_rk4_table_compute_flt
+#define gear_tick_init_rk4_table_core gear_tick_init_rk4_table_flt
 #endif
 
 /* Time type: step counter times step. Double by default even in the float

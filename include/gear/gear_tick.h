@@ -191,6 +191,65 @@ int gear_tick_init_rk4(gear_tick *self, gear_tick_rk4 *work, gear_model *m,
 int gear_tick_init_rk4_linear(gear_tick *self, gear_tick_rk4 *work,
                               gear_model *m, double tick_s, double h_substep);
 
+/* RK4 table format (the linear mesh's RK4 tick from the host): a magic of
+ * its own, so that an EXACT table is never taken for it. */
+#define GEAR_TICK_RK4_MAGIC                                                    \
+    (0x52340000u | (GEAR_TICK_TABLE_VERSION << 8) | (uint32_t)sizeof(gear_real))
+
+/* The linear RK4 tick's coefficients for one tick: const, made once on the
+ * host by `gearc --export-discrete PARAMS --tick-us N` (gearc_tick_rk4_table
+ * in the same header) or by gear_tick_rk4_table_compute: the model's derived
+ * coefficients (validated, finite) and the substep already checked by the
+ * stability guard (h <= h_max, h = T / substeps). (ro) for the caller. */
+typedef struct gear_tick_rk4_table {
+    uint32_t magic;       /* GEAR_TICK_RK4_MAGIC of the build that made it */
+    uint32_t fingerprint; /* gear_tick_fingerprint(params, tick_us) */
+    uint32_t tick_us;     /* tick T in microseconds (0: not whole) */
+    uint32_t substeps;    /* RK4 substeps per tick */
+    double h_s;           /* substep T / substeps, s (gear_rk4's h) */
+    gear_real h, h_lo;    /* substep T / substeps, compensated (h + h_lo) */
+    gear_real torque_max, rho, inv_rg; /* as gear_tick_table's */
+    /* gear_model's coefficients of eqs. (1)-(4) */
+    gear_real inv_Im, inv_Ip, inv_Ig, inv_IL;
+    gear_real kc, qc, kmb, qmb, rp, rg, fc_rp, fc_rg;
+} gear_tick_rk4_table;
+
+/* The table of gear_tick_init_rk4_linear(.., tick_s, 0.0) over
+ * gear_model_init(p) (the host's export calls it; on a target it costs
+ * what that boot costs). GEAR_OK; GEAR_ERR_NULL; the errors of
+ * gear_model_init and gear_tick_init_rk4_linear. On error tab->magic is 0. */
+int gear_tick_rk4_table_compute(gear_tick_rk4_table *tab, const gear_params *p,
+                                double tick_s);
+
+/* RK4 from tab without the fingerprint check (what gear_tick_init_rk4_table
+ * calls, out of line). */
+int gear_tick_init_rk4_table_core(gear_tick *self, gear_tick_rk4 *work,
+                                  gear_model *m,
+                                  const gear_tick_rk4_table *tab);
+
+/* RK4 for the linear mesh from a table: no math at boot (copies only: no
+ * gear_model_init, no stability guard, no validation, no libm, no double).
+ * m is storage for the model the tick steps over, filled from tab (not a
+ * gear_model_init'ed model: its p is NULL and its double figures 0; do not
+ * pass it to other gear_model calls). The ticks are bit for bit those of
+ * gear_tick_init_rk4_linear(self, work, m0, T, 0.0) over gear_model_init(m0,
+ * params). p, when given, must be the parameters tab was made for (its
+ * fingerprint): GEAR_ERR_RANGE otherwise. GEAR_ERR_NULL; GEAR_ERR_RANGE
+ * (magic: an EXACT table, another build or format; substeps 0). Inline, so
+ * that p = NULL links no fingerprint code. */
+static inline int gear_tick_init_rk4_table(gear_tick *self, gear_tick_rk4 *work,
+                                           gear_model *m,
+                                           const gear_tick_rk4_table *tab,
+                                           const gear_params *p)
+{
+    if (p != NULL && self != NULL && tab != NULL &&
+        tab->magic == GEAR_TICK_RK4_MAGIC &&
+        gear_tick_fingerprint(p, tab->tick_us) != tab->fingerprint) {
+        return GEAR_ERR_RANGE; /* made for other parameters or another tick */
+    }
+    return gear_tick_init_rk4_table_core(self, work, m, tab);
+}
+
 /* The state as a gear_state (its quadratures: an RK4 tick's, else 0). */
 void gear_tick_get_state(const gear_tick *self, gear_state *out);
 

@@ -93,15 +93,47 @@ static int step_rk4(gear_tick *self)
                                          : step_generic(self);
 }
 
-/* Both inits: the substeps (gear_rk4_init's checks), a state at rest, the
- * torques 0, the tick's step and set_torques. */
+/* Every RK4 init's end: a state at rest, the torques 0, the tick's step and
+ * set_torques (the substep h, h_r, h_lo already in work->rk). */
+static void
+start_rk4(gear_tick *self, gear_tick_rk4 *work, gear_model *m, uint32_t n,
+          const gear_real out[3], int (*step)(gear_tick *self),
+          void (*set)(gear_tick_rk4 *w, gear_real tin, gear_real tout))
+{
+    int i;
+    /* at rest: gear_state_init's GEAR_START_REST at omega0 = theta0 = 0 */
+    gear_zero_bytes(&work->rk.s, sizeof work->rk.s);
+    work->rk.model = m;
+    work->rk.n = 0u;
+    work->rk.t0 = (gear_time)0;
+    work->rk.next_corner = (gear_time)-1; /* constant torques (below) */
+    work->model = m;
+    work->substeps = n;
+    work->torque_max = out[0];
+    work->rho = out[1];
+    work->inv_rg = out[2];
+    work->mesh_force = gear_model_mesh_force;
+    work->set_torques = set;
+    work->step = step;
+    GEAR_COPY_CORE(&self->s, &work->rk.s);
+    for (i = 0; i < GEAR_NX; ++i) {
+        self->u[i] = GEAR_R(0.0);
+    }
+    self->n = 0u;
+    self->tab = NULL;
+    self->rk = work;
+    set(work, GEAR_R(0.0), GEAR_R(0.0));
+}
+
+/* Both inits from a model: the substeps (gear_rk4_init's checks), then
+ * start_rk4. */
 static int
 init_rk4(gear_tick *self, gear_tick_rk4 *work, gear_model *m, double tick_s,
          double h_substep, int (*step)(gear_tick *self),
          void (*set)(gear_tick_rk4 *w, gear_real tin, gear_real tout))
 {
     double h = h_substep, n;
-    int i;
+    gear_real out[3];
     if (!(tick_s > 0.0) || !(tick_s < 1e300)) {
         return GEAR_ERR_STEP;
     }
@@ -124,30 +156,12 @@ init_rk4(gear_tick *self, gear_tick_rk4 *work, gear_model *m, double tick_s,
     if (h > m->h_max) {
         return GEAR_ERR_UNSTABLE_STEP;
     }
-    /* at rest: gear_state_init's GEAR_START_REST at omega0 = theta0 = 0 */
-    gear_zero_bytes(&work->rk.s, sizeof work->rk.s);
-    work->rk.model = m;
-    work->rk.n = 0u;
-    work->rk.t0 = (gear_time)0;
     work->rk.h = h;
     gear_split_double(h, &work->rk.h_r, &work->rk.h_lo);
-    work->rk.next_corner = (gear_time)-1; /* constant torques (below) */
-    work->model = m;
-    work->substeps = (uint32_t)n;
-    work->torque_max = (gear_real)GEAR_TICK_TORQUE_MAX;
-    work->rho = (gear_real)m->rp_over_rg;
-    work->inv_rg = (gear_real)m->inv_rg;
-    work->mesh_force = gear_model_mesh_force;
-    work->set_torques = set;
-    work->step = step;
-    GEAR_COPY_CORE(&self->s, &work->rk.s);
-    for (i = 0; i < GEAR_NX; ++i) {
-        self->u[i] = GEAR_R(0.0);
-    }
-    self->n = 0u;
-    self->tab = NULL;
-    self->rk = work;
-    set(work, GEAR_R(0.0), GEAR_R(0.0));
+    out[0] = (gear_real)GEAR_TICK_TORQUE_MAX;
+    out[1] = (gear_real)m->rp_over_rg;
+    out[2] = (gear_real)m->inv_rg;
+    start_rk4(self, work, m, (uint32_t)n, out, step, set);
     return GEAR_OK;
 }
 
@@ -171,4 +185,39 @@ int gear_tick_init_rk4_linear(gear_tick *self, gear_tick_rk4 *work,
     }
     return init_rk4(self, work, m, tick_s, h_substep, step_linear_only,
                     set_torques_linear);
+}
+
+int gear_tick_init_rk4_table_core(gear_tick *self, gear_tick_rk4 *work,
+                                  gear_model *m, const gear_tick_rk4_table *tab)
+{
+    gear_real out[3];
+    if (self == NULL || work == NULL || m == NULL || tab == NULL) {
+        return GEAR_ERR_NULL;
+    }
+    if (tab->magic != GEAR_TICK_RK4_MAGIC || tab->substeps == 0u) {
+        return GEAR_ERR_RANGE; /* an EXACT table, or another build's */
+    }
+    /* the model the linear step reads: mesh off, no quadratures */
+    gear_zero_bytes(m, sizeof *m);
+    m->inv_Im = tab->inv_Im;
+    m->inv_Ip = tab->inv_Ip;
+    m->inv_Ig = tab->inv_Ig;
+    m->inv_IL = tab->inv_IL;
+    m->kc = tab->kc;
+    m->qc = tab->qc;
+    m->kmb = tab->kmb;
+    m->qmb = tab->qmb;
+    m->rp = tab->rp;
+    m->rg = tab->rg;
+    m->fc_rp = tab->fc_rp;
+    m->fc_rg = tab->fc_rg;
+    work->rk.h = tab->h_s;
+    work->rk.h_r = tab->h;
+    work->rk.h_lo = tab->h_lo;
+    out[0] = tab->torque_max;
+    out[1] = tab->rho;
+    out[2] = tab->inv_rg;
+    start_rk4(self, work, m, tab->substeps, out, step_linear_only,
+              set_torques_linear);
+    return GEAR_OK;
 }

@@ -282,9 +282,49 @@ static void put_tick_table(FILE *f, const gear_tick_table *t, int is_float)
     put_real(f, t->qmb, is_float, "};\n");
 }
 
+/* The linear RK4 tick's table (gear_tick.h) for one build, as
+ * put_tick_table: the double table's values rounded to float for the float
+ * build, whose split of the substep is its own. */
+static void put_tick_rk4_table(FILE *f, const gear_tick_rk4_table *t,
+                               int is_float)
+{
+    static const char *const names[] = {
+        "torque_max", "rho",    "inv_rg", "inv_Im", "inv_Ip",
+        "inv_Ig",     "inv_IL", "kc",     "qc",     "kmb",
+        "qmb",        "rp",     "rg",     "fc_rp",  "fc_rg"};
+    const double v[] = {t->torque_max, t->rho,    t->inv_rg, t->inv_Im,
+                        t->inv_Ip,     t->inv_Ig, t->inv_IL, t->kc,
+                        t->qc,         t->kmb,    t->qmb,    t->rp,
+                        t->rg,         t->fc_rp,  t->fc_rg};
+    char b[GEAR_FMT_MAX];
+    size_t i;
+    float s[4];
+    float_split(t->h_s, s);
+    gear_fmt_double(t->h_s, b);
+    fprintf(f,
+            "static const gear_tick_rk4_table gearc_tick_rk4_table = {\n"
+            "    .magic = 0x%08lxu,\n"
+            "    .fingerprint = 0x%08lxu,\n"
+            "    .tick_us = %luu,\n"
+            "    .substeps = %luu,\n"
+            "    .h_s = %s,\n"
+            "    .h = ",
+            (unsigned long)((t->magic & ~0xffu) | (is_float ? 4u : 8u)),
+            (unsigned long)t->fingerprint, (unsigned long)t->tick_us,
+            (unsigned long)t->substeps, b);
+    put_real(f, is_float ? (double)s[0] : t->h, is_float, ",\n    .h_lo = ");
+    put_real(f, is_float ? (double)s[1] : t->h_lo, is_float, ",\n");
+    for (i = 0; i < sizeof v / sizeof v[0]; ++i) {
+        fprintf(f, "    .%s = ", names[i]);
+        put_real(f, v[i], is_float,
+                 i + 1 < sizeof v / sizeof v[0] ? ",\n" : "};\n");
+    }
+}
+
 static void write_header(FILE *f, const gear_run *r, long tick_us,
                          const gear_discrete_matrices *m,
-                         const gear_tick_table *tab)
+                         const gear_tick_table *tab,
+                         const gear_tick_rk4_table *rtab, int rk4_err)
 {
     const gear_params *p = &r->c->p;
     /* every number as the shortest decimal that reads back to it */
@@ -373,6 +413,20 @@ static void write_header(FILE *f, const gear_run *r, long tick_us,
     put_tick_table(f, tab, 1);
     fputs("#else\n", f);
     put_tick_table(f, tab, 0);
+    fputs(
+        "#endif\n\n/* The linear RK4 tick's table: gear_tick_init_rk4_table(\n"
+        " * &tick, &work, &model, &gearc_tick_rk4_table, &params); the\n"
+        " * model's coefficients and the guard's substep from the host. */\n"
+        "#if GEAR_REAL_IS_FLOAT\n",
+        f);
+    if (rtab != NULL) {
+        put_tick_rk4_table(f, rtab, 1);
+        fputs("#else\n", f);
+        put_tick_rk4_table(f, rtab, 0);
+    } else {
+        fprintf(f, "/* none: %s */\n#else\n/* none */\n",
+                gear_strerror(rk4_err));
+    }
     fputs("#endif\n#endif /* GEAR_TICK_H */\n\n#endif /* GEARC_DISCRETE_TICK_H "
           "*/\n",
           f);
@@ -383,7 +437,9 @@ int gear_export_discrete(const gear_run *r, long tick_us, const char *path,
 {
     gear_discrete_matrices m;
     gear_tick_table tab;
+    gear_tick_rk4_table rtab;
     static gear_output out;
+    int rk4_err;
     FILE *f = stdout;
     int err;
     if (tick_us <= 0 || tick_us > 1000000000L) {
@@ -401,6 +457,10 @@ int gear_export_discrete(const gear_run *r, long tick_us, const char *path,
         return 2;
     }
     err = gear_tick_table_compute(&tab, &r->c->p, 1e-6 * (double)tick_us);
+    /* the linear RK4 tick's table, left out (a comment says why) when its
+     * substeps are refused (e.g. more than 1e9 a tick) */
+    rk4_err =
+        gear_tick_rk4_table_compute(&rtab, &r->c->p, 1e-6 * (double)tick_us);
     if (err != GEAR_OK) {
         snprintf(msg, GEAR_CASE_MSG, "--export-discrete: %s",
                  gear_strerror(err));
@@ -413,7 +473,8 @@ int gear_export_discrete(const gear_run *r, long tick_us, const char *path,
         }
         f = out.f;
     }
-    write_header(f, r, tick_us, &m, &tab);
+    write_header(f, r, tick_us, &m, &tab, rk4_err == GEAR_OK ? &rtab : NULL,
+                 rk4_err);
     if (path != NULL) {
         if (gear_output_finish(&out, 1) != 0) {
             snprintf(msg, GEAR_CASE_MSG, "%s: write failed: %s", path,

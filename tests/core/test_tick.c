@@ -260,6 +260,102 @@ START_TEST(rk4_linear_init_equals_generic_init)
 }
 END_TEST
 
+/* The linear RK4 tick from a table (computed here, and the one exported in
+ * gear_table1_tick_1ms.h): the same ticks as from the parameters, bit for
+ * bit (wraps, torque changes, a state set); the exported table equal to the
+ * computed one for this build's real type. */
+START_TEST(rk4_table_equals_params)
+{
+    static gear_tick_rk4 wp, wt, we;
+    static gear_tick_rk4_table tab;
+    static gear_model mp, mt, me;
+    const gear_tick_rk4_table *e = &gearc_tick_rk4_table;
+    gear_tick tp, tt, te;
+    gear_state s;
+    ck_assert_int_eq(gear_model_init(&mp, &P), GEAR_OK);
+    ck_assert_int_eq(gear_tick_init_rk4_linear(&tp, &wp, &mp, 1e-3, 0.0),
+                     GEAR_OK);
+    ck_assert_int_eq(gear_tick_rk4_table_compute(&tab, &P, 1e-3), GEAR_OK);
+    ck_assert_uint_eq(tab.magic, GEAR_TICK_RK4_MAGIC);
+    ck_assert_uint_eq(e->magic, GEAR_TICK_RK4_MAGIC);
+    ck_assert_uint_eq(e->fingerprint, tab.fingerprint);
+    ck_assert_uint_eq(e->fingerprint, gear_tick_fingerprint(&P, 1000u));
+    ck_assert_uint_eq(e->tick_us, 1000u);
+    ck_assert_uint_eq(e->substeps, wp.substeps);
+    ck_assert(e->h_s == wp.rk.h && e->h == wp.rk.h_r && e->h_lo == wp.rk.h_lo);
+    ck_assert(e->torque_max == tab.torque_max && e->rho == tab.rho &&
+              e->inv_rg == tab.inv_rg && e->inv_Im == tab.inv_Im &&
+              e->inv_Ip == tab.inv_Ip && e->inv_Ig == tab.inv_Ig &&
+              e->inv_IL == tab.inv_IL && e->kc == tab.kc && e->qc == tab.qc &&
+              e->kmb == tab.kmb && e->qmb == tab.qmb && e->rp == tab.rp &&
+              e->rg == tab.rg && e->fc_rp == tab.fc_rp &&
+              e->fc_rg == tab.fc_rg);
+    ck_assert_int_eq(gear_tick_init_rk4_table(&tt, &wt, &mt, &tab, NULL),
+                     GEAR_OK);
+    ck_assert_int_eq(gear_tick_init_rk4_table(&te, &we, &me, e, &P), GEAR_OK);
+    ck_assert(same_ticks(&tp, &tt) && same_ticks(&tp, &te));
+    same_ticks_run(&tp, &tt, 40, GEAR_R(35.0), GEAR_R(-8.0), GEAR_R(1.5));
+    ck_assert_int_eq(gear_tick_set_state(&te, &(gear_state){0}), GEAR_OK);
+    ck_assert_int_eq(gear_tick_init_rk4_linear(&tp, &wp, &mp, 1e-3, 0.0),
+                     GEAR_OK);
+    same_ticks_run(&tp, &te, 40, GEAR_R(35.0), GEAR_R(-8.0), GEAR_R(1.5));
+    s = tick_state(&tp);
+    s.x[GEAR_X_W1] = GEAR_R(300.0);
+    ck_assert_int_eq(gear_tick_set_state(&tp, &s), GEAR_OK);
+    ck_assert_int_eq(gear_tick_set_state(&te, &s), GEAR_OK);
+    same_ticks_run(&tp, &te, 20, GEAR_R(20.0), GEAR_R(0.0), GEAR_R(-3.0));
+    ck_assert(tick_state(&tp).rev > 0);
+    ck_assert_uint_eq(te.n, tp.n);
+}
+END_TEST
+
+/* An RK4 table is refused for other parameters, another tick, the other
+ * build or format, no substeps; NULLs. */
+START_TEST(rk4_table_checked)
+{
+    static gear_tick_rk4 w;
+    static gear_tick_rk4_table bad;
+    static gear_model m;
+    gear_tick tk;
+    gear_params q = P;
+    q.kmb = 2.0 * P.kmb;
+    ck_assert_int_eq(
+        gear_tick_init_rk4_table(&tk, &w, &m, &gearc_tick_rk4_table, &q),
+        GEAR_ERR_RANGE);
+    q = P;
+    q.Im = 1.0000001 * P.Im;
+    ck_assert_int_eq(
+        gear_tick_init_rk4_table(&tk, &w, &m, &gearc_tick_rk4_table, &q),
+        GEAR_ERR_RANGE);
+    bad = gearc_tick_rk4_table;
+    bad.tick_us = 999u;
+    ck_assert_int_eq(gear_tick_init_rk4_table(&tk, &w, &m, &bad, &P),
+                     GEAR_ERR_RANGE);
+    bad = gearc_tick_rk4_table;
+    bad.magic ^= 0x0cu; /* the other build's size */
+    ck_assert_int_eq(gear_tick_init_rk4_table(&tk, &w, &m, &bad, NULL),
+                     GEAR_ERR_RANGE);
+    bad.magic = gearc_tick_table.magic; /* an EXACT table's magic */
+    ck_assert_int_eq(gear_tick_init_rk4_table(&tk, &w, &m, &bad, NULL),
+                     GEAR_ERR_RANGE);
+    bad = gearc_tick_rk4_table;
+    bad.substeps = 0u;
+    ck_assert_int_eq(gear_tick_init_rk4_table(&tk, &w, &m, &bad, NULL),
+                     GEAR_ERR_RANGE);
+    ck_assert_int_eq(gear_tick_init_rk4_table(NULL, &w, &m, &bad, NULL),
+                     GEAR_ERR_NULL);
+    ck_assert_int_eq(gear_tick_init_rk4_table(&tk, &w, NULL, &bad, NULL),
+                     GEAR_ERR_NULL);
+    ck_assert_int_eq(gear_tick_rk4_table_compute(&bad, NULL, 1e-3),
+                     GEAR_ERR_NULL);
+    ck_assert_int_eq(gear_tick_rk4_table_compute(&bad, &P, 0.0), GEAR_ERR_STEP);
+    ck_assert_uint_eq(bad.magic, 0u);
+    ck_assert_int_eq(
+        gear_tick_init_rk4_table(&tk, &w, &m, &gearc_tick_rk4_table, &P),
+        GEAR_OK);
+}
+END_TEST
+
 #if GEAR_NQ > 0
 /* Zero integrands: a model with them steps through the generic RK4 step
  * (gear_rk4_stage.h's advance_with), one without through the linear-mesh
@@ -380,6 +476,8 @@ int main(void)
     tcase_add_test(tc, diverging_tick_refused);
     tcase_add_test(tc, rk4_tick_equals_substeps);
     tcase_add_test(tc, rk4_linear_init_equals_generic_init);
+    tcase_add_test(tc, rk4_table_equals_params);
+    tcase_add_test(tc, rk4_table_checked);
 #if GEAR_NQ > 0
     tcase_add_test(tc, rk4_linear_step_equals_generic);
 #endif

@@ -125,6 +125,7 @@ add_library(gear_host STATIC
   src/host/gear_run_step.c
   src/host/gear_solve_energy.c
   src/host/gear_solve_exact_energy.c
+  src/host/gear_solve_exact_profile.c
   src/host/gear_solve_fast.c
   src/host/gear_solver.c
   src/host/gear_tvms.c

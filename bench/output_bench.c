@@ -16,7 +16,8 @@
  *      contact: the nonlinear mesh and its event steps); and --solver
  *      exact (its terms in closed form), 1 s to a file and the whole
  *      process of the 0.05 s case; and 1 s of PARAMS with Tin_profile a
- *      ramp and a sine (the propagator with time-varying torques).
+ *      ramp and a sine (the propagator with time-varying torques; and
+ *      --solver exact, its terms in closed form step by step).
  * Usage: output_bench GEARC PARAMS [RUNS [BACKLASH]]
  */
 #define _POSIX_C_SOURCE 200809L
@@ -254,6 +255,15 @@ static void bench_profiles(char *gearc, const char *params, const char *tmp,
         snprintf(what, sizeof what, "1 s to a file, Tin_profile = %s (%s)",
                  tins[i][1], tins[i][0]);
         with_summary(what, plain, runs);
+        {
+            /* the exact solver: its terms in closed form step by step */
+            char *plain_x[] = {gearc,     "--batch", prof, "--solver", "exact",
+                               "--t-end", "1",       "-o", out,        NULL};
+            snprintf(what, sizeof what,
+                     "--solver exact, 1 s to a file, Tin_profile = %s (%s)",
+                     tins[i][1], tins[i][0]);
+            with_summary(what, plain_x, runs);
+        }
     }
     unlink(prof);
 }

@@ -293,6 +293,12 @@ void gear_energy_print(const gear_energy *e, FILE *f)
                   "angles turned, the dissipations in closed form by the "
                   "Lyapunov equation of the vibration block, exact between "
                   "the points):\n"
+            : e->one_pass == 5
+                ? "energy balance over 0..%.6g s (exact, %ld steps: integrated "
+                  "alongside the run, step by step in closed form on its own "
+                  "trajectory: the input polynomials' particular solutions, "
+                  "the Lyapunov equation of the vibration block and the "
+                  "moments of e^{sA}, exact between the points):\n"
             : e->one_pass == 4
                 ? "energy balance over 0..%.6g s (RK4, %ld steps: integrated "
                   "alongside the run, on its own steps: all terms by "

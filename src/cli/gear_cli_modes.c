@@ -168,8 +168,9 @@ gear_solver_fn gear_cli_summary_prepare(gear_run *r, gear_solver_fn solver,
         return propagator ? solver : gear_solve_rk4_energy;
     }
     if (solver == gear_solve_exact && gear_exact_energy_ready(r)) {
-        /* closed form from the run's own points (gear_solve_energy.h) */
-        *one_pass = 3;
+        /* closed form from the run's own points (gear_solve_energy.h);
+         * with time-varying torques step by step */
+        *one_pass = gear_fast_energy_points(&r->model) ? 3 : 5;
         return gear_solve_exact_energy;
     }
 #else

@@ -22,6 +22,7 @@
  * When the system is singular or too ill-conditioned (an undamped mode)
  * gear_exact_energy_ready says 0 and --summary keeps the second RK4 pass.
  */
+#include "gear_exact_energy_internal.h"
 #include "gear_solve_energy.h"
 #include "gear_solve_fast.h"
 
@@ -31,18 +32,13 @@
 
 #if GEAR_NQ >= 6
 
-#define NZ 6
+#define NZ GEAR_EX_NZ
 #define NK (NZ * (NZ + 1) / 2) /* unknowns of a symmetric P */
 
 /* The vibration block's variables in gear_x_index, rates last three. */
-static const int z_of[NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
-                             GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
-
-typedef struct exact_energy {
-    double P[3][NZ][NZ]; /* for v1, vd, v2 (scaled: see quad_form) */
-    double scale[NZ];    /* z = scale . zhat */
-    double zstar[NZ];    /* equilibrium, rates 0 */
-} exact_energy;
+const int gear_ex_z_of[GEAR_EX_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
+                                      GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
+#define z_of gear_ex_z_of
 
 /* LU with partial pivoting of M (n x n, row-major) in place; 0, or -1 when
  * a pivot is below 1e-14 of the largest entry. */
@@ -232,16 +228,21 @@ static int lyap_solve(const long double *M, const long double *LU,
     return 0;
 }
 
-static int exact_energy_init(const gear_run *r, exact_energy *e)
+int gear_ex_init(const gear_run *r, exact_energy *e)
 {
     static long double M[NK * NK], LU[NK * NK];
     long double Ah[NZ][NZ];
     double b[NZ], sigma, s[3][3], rhs[3];
     int piv[NK], i, j, k;
-    if (!gear_fast_energy_points(&r->model) ||
-        !gear_model_is_linear(&r->model) ||
+    if (!gear_model_is_linear(&r->model) ||
         scaled_block(r, Ah, b, e->scale, &sigma) != 0) {
         return -1;
+    }
+    e->sigma = sigma;
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            e->Ah[i][j] = (double)Ah[i][j];
+        }
     }
     lyap_matrix(Ah, M);
     memcpy(LU, M, sizeof M);
@@ -284,7 +285,7 @@ static int exact_energy_init(const gear_run *r, exact_energy *e)
         }
     }
     /* P of the scaled, time-scaled system: integral z_i^2 dt =
-     * scale_i^2 / sigma (what quad_form returns) */
+     * scale_i^2 / sigma (what gear_ex_quad_form returns) */
     for (i = 0; i < 3; ++i) {
         const double f = e->scale[3 + i] * e->scale[3 + i] / sigma;
         for (j = 0; j < NZ; ++j) {
@@ -306,7 +307,7 @@ static void scaled_w(const exact_energy *e, const double *x, double w[NZ])
 }
 
 /* w^T P_i w. */
-static double quad_form(const exact_energy *e, int i, const double w[NZ])
+double gear_ex_quad_form(const exact_energy *e, int i, const double w[NZ])
 {
     const double(*P)[NZ] = e->P[i];
     double s = 0.0;
@@ -329,7 +330,8 @@ static const gear_run *cache_of;
 int gear_exact_energy_ready(const gear_run *r)
 {
     cache_of = NULL;
-    if (exact_energy_init(r, &cache) != 0) {
+    if (gear_ex_init(r, &cache) != 0 || (!gear_fast_energy_points(&r->model) &&
+                                         !gear_ex_profile_ready(r, &cache))) {
         return 0;
     }
     cache_of = r;
@@ -357,7 +359,7 @@ static int exact_row(void *ctx, const gear_row *in)
     scaled_w(e, row.x, w);
     if (!c->started) {
         for (i = 0; i < 3; ++i) {
-            c->v0[i] = quad_form(e, i, w);
+            c->v0[i] = gear_ex_quad_form(e, i, w);
         }
         c->th1_0 = row.theta[0];
         c->th4_0 = row.theta[3];
@@ -367,9 +369,9 @@ static int exact_row(void *ctx, const gear_row *in)
     row.q[0] = (double)c->r->model.tin.value * (row.theta[0] - c->th1_0);
     row.q[1] = 0.0 - (double)c->r->model.tout.value *
                          (row.theta[3] - c->th4_0); /* no -0 */
-    row.q[2] = p->qc * (c->v0[0] - quad_form(e, 0, w));
-    row.q[3] = p->qc * (c->v0[2] - quad_form(e, 2, w));
-    row.q[4] = p->qmb * (c->v0[1] - quad_form(e, 1, w));
+    row.q[2] = p->qc * (c->v0[0] - gear_ex_quad_form(e, 0, w));
+    row.q[3] = p->qc * (c->v0[2] - gear_ex_quad_form(e, 2, w));
+    row.q[4] = p->qmb * (c->v0[1] - gear_ex_quad_form(e, 1, w));
     row.q[5] = 0.5 * p->kmb * (row.mesh_deflection_m - c->d_0) *
                (row.mesh_deflection_m + c->d_0);
     return c->sink(c->ctx, &row);
@@ -381,6 +383,10 @@ int gear_solve_exact_energy(const gear_run *r, gear_row_sink sink, void *ctx,
     exact_rows c;
     if (cache_of != r && !gear_exact_energy_ready(r)) {
         return gear_solve_exact(r, sink, ctx, st, msg);
+    }
+    if (!gear_fast_energy_points(&r->model)) {
+        /* time-varying torques: step by step (gear_solve_exact_profile.c) */
+        return gear_ex_solve_profiles(r, &cache, sink, ctx, st, msg);
     }
     memset(&c, 0, sizeof c);
     c.r = r;

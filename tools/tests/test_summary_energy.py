@@ -38,6 +38,7 @@ def run_summary(params, extra, tmp_path):
                        capture_output=True, text=True, check=True)
     if "integrated alongside the run" not in p.stderr:
         pytest.skip("gearc without src/analysis's one-pass balance")
+    (tmp_path / "stderr.txt").write_text(p.stderr)
     num = r"([-+0-9.e]+)"
     terms = {}
     m = re.search(r"work of Tin %s J, of Tout %s J" % (num, num), p.stderr)
@@ -339,7 +340,7 @@ PROFILES = {
 }
 
 
-@pytest.mark.parametrize("solver", ["rk4", "rk4-stagewise"])
+@pytest.mark.parametrize("solver", ["rk4", "rk4-stagewise", "exact"])
 @pytest.mark.parametrize("case", sorted(PROFILES))
 def test_profile_terms_match_quadrature_of_the_run(tmp_path, case, solver):
     # time-varying torques (issue 18): on the run's own points (the
@@ -388,3 +389,14 @@ def test_profile_terms_match_quadrature_of_the_run(tmp_path, case, solver):
         assert rel(rb, r6) < REF_TOL, (k, rb, r6)
         ref[k] = rb
     check(terms, ref, "profile %s %s" % (case, solver))
+    if solver == "exact" and case == "pwl":
+        # the exact solver at its default step (output_dt = 1e-4 s, the
+        # corners at 7.0005 and 12.0003 ms inside steps, which it splits):
+        # with ramps its points are samples of the one exact solution, so
+        # the same reference holds; the CSV again that of the plain run
+        coarse = ["--t-end", "0.02", "--solver", "exact"]
+        terms_c, _ = run_summary(str(params), coarse, tmp_path)
+        assert "step by step in closed form" in open(tmp_path / "stderr.txt").read()
+        check(terms_c, ref, "profile pwl exact, default step")
+        subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + coarse, check=True)
+        assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()

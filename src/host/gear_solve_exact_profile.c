@@ -1,0 +1,607 @@
+/*
+ * gear_solve_exact_profile.c - the exact solver's --summary in one pass
+ * with time-varying torques (profiles): the energy terms of the run's own
+ * trajectory in closed form, step by step (gear_exact_energy_internal.h).
+ *
+ * The exact stepper (gear_discrete.c) takes each step, or each piece of a
+ * step split at a profile corner, as the exact solution of x' = A x + B u
+ * with the input polynomial through its samples at the piece's start,
+ * midpoint and end (linear: pwl; quadratic: sine), on the piece of its
+ * midpoint. Over such a piece (local time s in [0, tau]) the vibration
+ * block z = (s1, d, s2, v1, vd, v2) has the polynomial particular solution
+ *   p(s) = p0 + p1 s + p2 s^2:  A p2 = -g2, A p1 = 2 p2 - g1,
+ *   A p0 = p1 - g0                (g(s) = B_z u(s) = g0 + g1 s + g2 s^2),
+ * and w = z - p obeys w' = A w. So, with P_i the Lyapunov matrices of the
+ * constant-torque path (d/dt w^T P_i w = -w_i^2),
+ *   int v_i^2 = w(0)^T P_i w(0) - w(tau)^T P_i w(tau)
+ *               + 2 sum_k p_k,i M_k,i + int p_i(s)^2,
+ * M_k = int_0^tau s^k w(s) ds = N_k(tau) w(0), N_k = int s^k e^{As}: the
+ * moments of the matrix exponential, computed once per piece length
+ * (scaling and squaring in long double: Taylor at tau / 2^j, then
+ * N_k(2t) = N_k + E sum_l C(k,l) t^(k-l) N_l, E = e^{tA}). The works:
+ * w1 = r + k.v with r' = (B_w1 - k^T B_v) u (the chain's momentum identity
+ * of gear_discrete.h: r is L / J, a polynomial), w4 = R w1 - R v1 - vd/rg
+ * - v2 (R = rp/rg), so int T w1 = int T r + sum_j k_j int T v_j with
+ * int T v_j = sum_k T_k M_k,j + int T p_j: polynomials and the moments
+ * again. Every term is exact (to rounding) for the trajectory through the
+ * run's points, at any step; w(tau) is taken from the run's own end point,
+ * and at a corner inside a step z there is E w(0) + p(tau).
+ *
+ * Cost: the moments once (and once per corner piece), a step: the input
+ * samples, three 6 x 6 products, three quadratic forms at each end and
+ * polynomials; the run itself (gear_discrete_step) is untouched, so the
+ * CSV is the one without --summary, bit for bit.
+ */
+#include "gear_exact_energy_internal.h"
+#include "gear_solve_energy.h"
+#include "gear_solve_fast.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "gear/gear_discrete.h"
+
+#if GEAR_NQ >= 6
+
+#define NZ GEAR_EX_NZ
+
+/* The moments of e^{As} over [0, tau]: E = e^{tau A}, N[k] = int s^k e^{As}
+ * (k = 0, 1, 2), unscaled. */
+typedef struct ex_moments {
+    double tau;
+    double E[NZ][NZ], N[3][NZ][NZ];
+} ex_moments;
+
+/* What a step needs besides the moments. */
+typedef struct ex_model {
+    const gear_model *m;
+    const exact_energy *e;
+    double Ainv[NZ][NZ]; /* the block's A^-1 */
+    double Bz[NZ][3];    /* the block's input columns (Tin, Tout, 1) */
+    double k[3];         /* w1 = r + k.(v1, vd, v2) */
+    double rr[3];        /* r' = rr . u */
+    double c4[3];        /* w4 = R w1 + c4 . v */
+    double R;
+    int sine;      /* a sine profile: the midpoint sample (profile_step) */
+    ex_moments mh; /* for the whole step */
+    ex_moments mc; /* for the last corner piece */
+    double sum[6], comp[6]; /* the terms, compensated (Neumaier) */
+} ex_model;
+
+typedef long double ld;
+
+static void mat_mul(ld a[NZ][NZ], ld b[NZ][NZ], ld out[NZ][NZ])
+{
+    int i, j, l;
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            ld s = 0.0L;
+            for (l = 0; l < NZ; ++l) {
+                s += a[i][l] * b[l][j];
+            }
+            out[i][j] = s;
+        }
+    }
+}
+
+/* acc += M (a + b) */
+static void mat_mul_add(ld M[NZ][NZ], ld a[NZ][NZ], ld b[NZ][NZ],
+                        ld acc[NZ][NZ])
+{
+    int i, j, l;
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            ld s = 0.0L;
+            for (l = 0; l < NZ; ++l) {
+                s += M[i][l] * (a[l][j] + b[l][j]);
+            }
+            acc[i][j] += s;
+        }
+    }
+}
+
+/* The moments for tau, on the balanced block (the time in units of
+ * 1 / sigma), then unscaled: A = sigma S Ah S^-1, so N_k(A) =
+ * S N_k(sigma Ah) S^-1. */
+static void moments(const exact_energy *e, double tau, ex_moments *o)
+{
+    ld X[NZ][NZ], T[NZ][NZ], U[NZ][NZ], E[NZ][NZ], N[3][NZ][NZ];
+    ld N0[NZ][NZ], N1[NZ][NZ], N2[NZ][NZ], t = (ld)tau, a, b;
+    int i, j, n, k, sq = 0;
+    while (t * (ld)e->sigma > 0.25L && sq < 200) {
+        t *= 0.5L;
+        ++sq;
+    }
+    memset(E, 0, sizeof E);
+    memset(N, 0, sizeof N);
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            X[i][j] = t * (ld)e->sigma * (ld)e->Ah[i][j];
+            T[i][j] = i == j ? 1.0L : 0.0L; /* (tA)^n / n! */
+        }
+    }
+    /* E = sum T_n, N_k = t^(k+1) sum T_n / (n + k + 1) */
+    for (n = 0; n < 40; ++n) {
+        ld big = 0.0L;
+        for (i = 0; i < NZ; ++i) {
+            for (j = 0; j < NZ; ++j) {
+                E[i][j] += T[i][j];
+                for (k = 0; k < 3; ++k) {
+                    N[k][i][j] += T[i][j] / (ld)(n + k + 1);
+                }
+                big = fabsl(T[i][j]) > big ? fabsl(T[i][j]) : big;
+            }
+        }
+        if (big < 1e-24L) {
+            break;
+        }
+        mat_mul(T, X, U);
+        for (i = 0; i < NZ; ++i) {
+            for (j = 0; j < NZ; ++j) {
+                T[i][j] = U[i][j] / (ld)(n + 1);
+            }
+        }
+    }
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            N[0][i][j] *= t;
+            N[1][i][j] *= t * t;
+            N[2][i][j] *= t * t * t;
+        }
+    }
+    /* doubling: N_k(2t) = N_k + E (sum_l C(k,l) t^(k-l) N_l), E <- E^2 */
+    for (; sq > 0; --sq) {
+        for (i = 0; i < NZ; ++i) {
+            for (j = 0; j < NZ; ++j) {
+                N0[i][j] = N[0][i][j];
+                N1[i][j] = N[1][i][j] + t * N[0][i][j];
+                N2[i][j] = 2.0L * t * N[1][i][j] + t * t * N[0][i][j];
+                X[i][j] = N[2][i][j];
+                U[i][j] = 0.0L;
+            }
+        }
+        mat_mul_add(E, X, N2, N[2]);
+        mat_mul_add(E, N1, U, N[1]);
+        mat_mul_add(E, N0, U, N[0]);
+        mat_mul(E, E, U);
+        memcpy(E, U, sizeof E);
+        t *= 2.0L;
+    }
+    /* back to the unscaled variables and time: z = S zhat, s = shat */
+    o->tau = tau;
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            a = (ld)e->scale[i] / (ld)e->scale[j];
+            o->E[i][j] = (double)(E[i][j] * a);
+            for (k = 0; k < 3; ++k) {
+                b = N[k][i][j] * a;
+                o->N[k][i][j] = (double)b;
+            }
+        }
+    }
+}
+
+/* A^-1 of the 6 x 6 block by Gauss-Jordan with partial pivoting in long
+ * double; -1 when singular (a pivot below 1e-14 of the largest entry). */
+static int invert(double A[NZ][NZ], double out[NZ][NZ])
+{
+    ld M[NZ][2 * NZ], big = 0.0L;
+    int i, j, c;
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            M[i][j] = (ld)A[i][j];
+            M[i][NZ + j] = i == j ? 1.0L : 0.0L;
+            big = fabsl(M[i][j]) > big ? fabsl(M[i][j]) : big;
+        }
+    }
+    for (c = 0; c < NZ; ++c) {
+        int p = c;
+        for (i = c + 1; i < NZ; ++i) {
+            p = fabsl(M[i][c]) > fabsl(M[p][c]) ? i : p;
+        }
+        if (!(fabsl(M[p][c]) > 1e-14L * big)) {
+            return -1;
+        }
+        for (j = 0; j < 2 * NZ; ++j) {
+            const ld t = M[c][j];
+            M[c][j] = M[p][j];
+            M[p][j] = t;
+        }
+        for (i = 0; i < NZ; ++i) {
+            if (i != c) {
+                const ld f = M[i][c] / M[c][c];
+                for (j = 0; j < 2 * NZ; ++j) {
+                    M[i][j] -= f * M[c][j];
+                }
+            }
+        }
+    }
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            out[i][j] = (double)(M[i][NZ + j] / M[i][i]);
+        }
+    }
+    return 0;
+}
+
+/* The block's A, B_z, A^-1, the momentum identity's k and rr, and the
+ * check that w1 - k.v is driven by the inputs alone. */
+static int ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
+{
+    double A[GEAR_NX][GEAR_NX], B[GEAR_NX][3], Az[NZ][NZ], S[3][3], det;
+    const gear_model *m = &r->model;
+    int i, j;
+    memset(x, 0, sizeof *x);
+    x->m = m;
+    x->e = e;
+    gear_linear_system(m->p, A, B);
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            Az[i][j] = A[gear_ex_z_of[i]][gear_ex_z_of[j]];
+        }
+        for (j = 0; j < 3; ++j) {
+            x->Bz[i][j] = B[gear_ex_z_of[i]][j];
+        }
+    }
+    if (invert(Az, x->Ainv) != 0) {
+        return -1;
+    }
+    /* k from the twists' columns: A_w1,s = k^T A_v,s (Cramer) */
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            S[i][j] = A[gear_ex_z_of[3 + j]][gear_ex_z_of[i]]; /* S = A_v,s^T */
+        }
+    }
+    det = S[0][0] * (S[1][1] * S[2][2] - S[1][2] * S[2][1]) -
+          S[0][1] * (S[1][0] * S[2][2] - S[1][2] * S[2][0]) +
+          S[0][2] * (S[1][0] * S[2][1] - S[1][1] * S[2][0]);
+    if (!(fabs(det) > 0.0) || !isfinite(det)) {
+        return -1;
+    }
+    for (j = 0; j < 3; ++j) {
+        double c[3][3], rhs[3];
+        int a, b;
+        for (a = 0; a < 3; ++a) {
+            rhs[a] = A[GEAR_X_W1][gear_ex_z_of[a]];
+            for (b = 0; b < 3; ++b) {
+                c[a][b] = b == j ? rhs[a] : S[a][b];
+            }
+        }
+        x->k[j] = (c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) -
+                   c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0]) +
+                   c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])) /
+                  det;
+    }
+    /* the rates' columns too (and th1, w1: none), to rounding */
+    for (i = 0; i < GEAR_NX; ++i) {
+        double s = A[GEAR_X_W1][i], big = fabs(s);
+        for (j = 0; j < 3; ++j) {
+            const double t = x->k[j] * A[gear_ex_z_of[3 + j]][i];
+            s -= t;
+            big = fmax(big, fabs(t));
+        }
+        if (!(fabs(s) <= 1e-12 * big)) {
+            return -1;
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        x->rr[i] = B[GEAR_X_W1][i] -
+                   (x->k[0] * B[GEAR_X_V1][i] + x->k[1] * B[GEAR_X_VD][i] +
+                    x->k[2] * B[GEAR_X_V2][i]);
+    }
+    x->R = (double)m->rp_over_rg;
+    x->c4[0] = -x->R;
+    x->c4[1] = -(double)m->inv_rg;
+    x->c4[2] = -1.0;
+    x->sine =
+        m->tin.kind == GEAR_PROFILE_SINE || m->tout.kind == GEAR_PROFILE_SINE;
+    return 0;
+}
+
+int gear_ex_profile_ready(const gear_run *r, const exact_energy *e)
+{
+    static ex_model x;
+    return ex_model_init(&x, r, e) == 0;
+}
+
+/* int_0^tau a(s) b(s) ds of two polynomials (coefficients by power);
+ * tq[n] = tau^(n+1) / (n+1). */
+static double pint(const double *a, int na, const double *b, int nb,
+                   const double *tq)
+{
+    double s = 0.0;
+    int i, j;
+    for (i = 0; i < na; ++i) {
+        for (j = 0; j < nb; ++j) {
+            s += a[i] * b[j] * tq[i + j];
+        }
+    }
+    return s;
+}
+
+/* out = M v, M row-major NZ x NZ */
+static void mat_vec(const double *M, const double *v, double *out)
+{
+    int i, j;
+    for (i = 0; i < NZ; ++i) {
+        double s = 0.0;
+        for (j = 0; j < NZ; ++j) {
+            s += M[i * NZ + j] * v[j];
+        }
+        out[i] = s;
+    }
+}
+
+static void add_term(ex_model *x, int i, double v)
+{
+    const double s = x->sum[i] + v;
+    x->comp[i] +=
+        fabs(x->sum[i]) >= fabs(v) ? (x->sum[i] - s) + v : (v - s) + x->sum[i];
+    x->sum[i] = s;
+}
+
+/* The input polynomial of the piece from t of length len, as profile_step
+ * samples it: u(s) = a + b s + c s^2 (Tin, Tout, 1). */
+static void piece_inputs(const ex_model *x, gear_time t, gear_real len,
+                         double a[3], double b[3], double c[3])
+{
+    const gear_time t_mid = t + (gear_time)(GEAR_R(0.5) * len);
+    gear_real u0[2], u1[2], du[2], dd[2] = {GEAR_R(0.0), GEAR_R(0.0)};
+    const double il = 1.0 / (double)len;
+    int i;
+    gear_model_torques(x->m, t, t_mid, &u0[0], &u0[1]);
+    gear_model_torques(x->m, t + (gear_time)len, t_mid, &u1[0], &u1[1]);
+    du[0] = u1[0] - u0[0];
+    du[1] = u1[1] - u0[1];
+    if (x->sine) {
+        gear_real um[2];
+        gear_model_torques(x->m, t_mid, t_mid, &um[0], &um[1]);
+        dd[0] = (u0[0] - GEAR_R(2.0) * um[0]) + u1[0];
+        dd[1] = (u0[1] - GEAR_R(2.0) * um[1]) + u1[1];
+    }
+    /* u(sigma) = u0 + sigma du + (2 sigma^2 - 2 sigma) dd, sigma = s/len */
+    for (i = 0; i < 2; ++i) {
+        a[i] = (double)u0[i];
+        b[i] = ((double)du[i] - 2.0 * (double)dd[i]) * il;
+        c[i] = 2.0 * (double)dd[i] * il * il;
+    }
+    a[2] = 1.0;
+    b[2] = 0.0;
+    c[2] = 0.0;
+}
+
+/* One piece [0, tau] from z0 (and r0 = w1 - k.v there) to z1 (the run's
+ * end point, or NULL: computed here into z_end); the terms added; returns
+ * r at the end. */
+static double piece(ex_model *x, const ex_moments *mo, const double z0[NZ],
+                    double r0, const double *z1, double z_end[NZ], gear_time t,
+                    gear_real len)
+{
+    const exact_energy *e = x->e;
+    const double tau = mo->tau;
+    double a[3], b[3], c[3], g[3][NZ], p[3][NZ], w0[NZ], wt[NZ], M[3][NZ];
+    double tq[7], v[NZ], ws[NZ], rpoly[4], rates_int[2][3];
+    int i, j, l;
+    piece_inputs(x, t, len, a, b, c);
+    for (i = 0; i < NZ; ++i) {
+        g[0][i] = x->Bz[i][0] * a[0] + x->Bz[i][1] * a[1] + x->Bz[i][2];
+        g[1][i] = x->Bz[i][0] * b[0] + x->Bz[i][1] * b[1];
+        g[2][i] = x->Bz[i][0] * c[0] + x->Bz[i][1] * c[1];
+    }
+    /* p2 = -A^-1 g2, p1 = A^-1 (2 p2 - g1), p0 = A^-1 (p1 - g0) */
+    for (i = 0; i < NZ; ++i) {
+        v[i] = -g[2][i];
+    }
+    mat_vec(&x->Ainv[0][0], v, p[2]);
+    for (i = 0; i < NZ; ++i) {
+        v[i] = 2.0 * p[2][i] - g[1][i];
+    }
+    mat_vec(&x->Ainv[0][0], v, p[1]);
+    for (i = 0; i < NZ; ++i) {
+        v[i] = p[1][i] - g[0][i];
+    }
+    mat_vec(&x->Ainv[0][0], v, p[0]);
+    for (i = 0; i < NZ; ++i) {
+        w0[i] = z0[i] - p[0][i];
+    }
+    for (l = 0; l < 3; ++l) {
+        mat_vec(&mo->N[l][0][0], w0, M[l]);
+    }
+    if (z1 == NULL) {
+        mat_vec(&mo->E[0][0], w0, z_end);
+        for (i = 0; i < NZ; ++i) {
+            z_end[i] += p[0][i] + tau * (p[1][i] + tau * p[2][i]);
+        }
+        z1 = z_end;
+    }
+    for (i = 0; i < NZ; ++i) {
+        wt[i] = z1[i] - (p[0][i] + tau * (p[1][i] + tau * p[2][i]));
+    }
+    tq[0] = tau;
+    for (i = 1; i < 7; ++i) {
+        tq[i] = tq[i - 1] * tau * (double)i / (double)(i + 1);
+    }
+    /* the dissipations: int v_i^2 for v1, vd, v2 */
+    for (j = 0; j < 3; ++j) {
+        const int zi = 3 + j;
+        const double pi[3] = {p[0][zi], p[1][zi], p[2][zi]};
+        double q0, q1;
+        for (i = 0; i < NZ; ++i) {
+            ws[i] = w0[i] / e->scale[i];
+        }
+        q0 = gear_ex_quad_form(e, j, ws);
+        for (i = 0; i < NZ; ++i) {
+            ws[i] = wt[i] / e->scale[i];
+        }
+        q1 = gear_ex_quad_form(e, j, ws);
+        v[j] = (q0 - q1) +
+               2.0 * (pi[0] * M[0][zi] + pi[1] * M[1][zi] + pi[2] * M[2][zi]) +
+               pint(pi, 3, pi, 3, tq);
+    }
+    add_term(x, 2, (double)x->m->p->qc * v[0]);
+    add_term(x, 3, (double)x->m->p->qc * v[2]);
+    add_term(x, 4, (double)x->m->p->qmb * v[1]);
+    /* the works: int T w1 = int T r + k . int T v; w4 = R w1 + c4 . v */
+    rpoly[0] = r0;
+    rpoly[1] = x->rr[0] * a[0] + x->rr[1] * a[1] + x->rr[2];
+    rpoly[2] = 0.5 * (x->rr[0] * b[0] + x->rr[1] * b[1]);
+    rpoly[3] = (x->rr[0] * c[0] + x->rr[1] * c[1]) / 3.0;
+    for (l = 0; l < 2; ++l) {
+        const double T[3] = {a[l], b[l], c[l]};
+        double tw1 = pint(T, 3, rpoly, 4, tq);
+        for (j = 0; j < 3; ++j) {
+            const int zi = 3 + j;
+            const double pj[3] = {p[0][zi], p[1][zi], p[2][zi]};
+            rates_int[l][j] = T[0] * M[0][zi] + T[1] * M[1][zi] +
+                              T[2] * M[2][zi] + pint(T, 3, pj, 3, tq);
+            tw1 += x->k[j] * rates_int[l][j];
+        }
+        if (l == 0) {
+            add_term(x, 0, tw1);
+        } else {
+            add_term(x, 1,
+                     -(x->R * tw1 + x->c4[0] * rates_int[1][0] +
+                       x->c4[1] * rates_int[1][1] +
+                       x->c4[2] * rates_int[1][2]));
+        }
+    }
+    return r0 + tau * (rpoly[1] + tau * (rpoly[2] + tau * rpoly[3]));
+}
+
+/* z and r = w1 - k.v of a state. */
+static double state_z(const ex_model *x, const gear_state *s, double z[NZ])
+{
+    int i;
+    for (i = 0; i < NZ; ++i) {
+        z[i] = (double)s->x[gear_ex_z_of[i]];
+    }
+    return ((double)s->x[GEAR_X_W1] + (double)s->w1_lo) -
+           (x->k[0] * z[3] + x->k[1] * z[4] + x->k[2] * z[5]);
+}
+
+/* One step of the run with its terms: the pieces gear_corner_split takes
+ * (a corner strictly inside splits it), then the run's own step. */
+static void step_with_terms(ex_model *x, gear_discrete *ds)
+{
+    const gear_time t0 = gear_discrete_time(ds);
+    const gear_time t_end = ds->t0 + (gear_time)(ds->n + 1u) * (gear_time)ds->h;
+    double z[NZ], zn[NZ], z1[NZ];
+    const double r0 = state_z(x, &ds->s, z);
+    gear_time nc = ds->next_corner, t = t0;
+    double r = r0;
+    if (nc > t && nc < t_end) {
+        while (nc > t && nc < t_end) {
+            const gear_real len = (gear_real)(nc - t);
+            if (len > GEAR_R(0.0)) {
+                moments(x->e, (double)len, &x->mc);
+                r = piece(x, &x->mc, z, r, NULL, zn, t, len);
+                memcpy(z, zn, sizeof z);
+            }
+            t = nc;
+            nc = gear_model_next_corner(x->m, nc);
+        }
+        gear_discrete_step(ds);
+        (void)state_z(x, &ds->s, z1);
+        {
+            const gear_real len = (gear_real)(t_end - t);
+            if (len > GEAR_R(0.0)) {
+                moments(x->e, (double)len, &x->mc);
+                (void)piece(x, &x->mc, z, r, z1, zn, t, len);
+            }
+        }
+        return;
+    }
+    gear_discrete_step(ds);
+    (void)state_z(x, &ds->s, z1);
+    (void)piece(x, &x->mh, z, r0, z1, zn, t0, ds->c.h_r);
+}
+
+/* The row of state s at t_row with the terms so far (the elastic energy of
+ * the mesh: kmb (d^2 - d0^2) / 2 from the first row's deflection). */
+static int put_row(const gear_run *r, const ex_model *x, const gear_state *s,
+                   double t_row, double d0, gear_row_sink sink, void *ctx,
+                   char *msg)
+{
+    gear_row row;
+    int i;
+    gear_run_row(r, s, t_row, &row);
+    for (i = 0; i < 5; ++i) {
+        row.q[i] = x->sum[i] + x->comp[i];
+    }
+    row.q[5] = 0.5 * r->model.p->kmb * (row.mesh_deflection_m - d0) *
+               (row.mesh_deflection_m + d0);
+    if (sink(ctx, &row) != 0) {
+        snprintf(msg, GEAR_CASE_MSG, "output failed at t = %.6g s", row.t);
+        return 1;
+    }
+    return 0;
+}
+
+int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
+                           gear_row_sink sink, void *ctx, gear_stats *st,
+                           char *msg)
+{
+    static ex_model x; /* 2 KB of moments: not on the stack */
+    gear_discrete ds;
+    const double h = gear_exact_step(r);
+    const uint64_t per_row = (uint64_t)floor(r->c->output_dt / h + 0.5);
+    uint64_t k, i;
+    double d0 = 0.0;
+    int err;
+    if (ex_model_init(&x, r, e) != 0) {
+        return gear_solve_exact(r, sink, ctx, st, msg);
+    }
+    /* as gear_solve_exact: the same stepper, the same rows */
+    err =
+        gear_discrete_init(&ds, &r->model, &r->s0, h, 0.0, GEAR_DISCRETE_EXACT);
+    if (err != GEAR_OK) {
+        snprintf(msg, GEAR_CASE_MSG, "exact: %s", gear_strerror(err));
+        return 1;
+    }
+    snprintf(st->desc, sizeof st->desc,
+             "exact (e^{hA}, first-order hold), h = %.6g s (%llu per output)",
+             h, (unsigned long long)per_row);
+    moments(e, (double)ds.c.h_r, &x.mh);
+    for (k = 0; k < r->n_rows; ++k) {
+        if (k > 0) {
+            for (i = 0; i < per_row; ++i) {
+                step_with_terms(&x, &ds);
+            }
+            if (!gear_state_finite(&ds.s)) {
+                snprintf(msg, GEAR_CASE_MSG,
+                         "exact: the solution went non-finite by t = %.6g s",
+                         gear_run_row_time(r, k));
+                return 1;
+            }
+        } else {
+            d0 = (double)ds.s.x[GEAR_X_D];
+        }
+        if (put_row(r, &x, &ds.s, gear_run_row_time(r, k), d0, sink, ctx,
+                    msg) != 0) {
+            return 1;
+        }
+    }
+    st->steps = (long)ds.n;
+    st->rhs_evals = 0;
+    return 0;
+}
+
+#else /* GEAR_NQ < 6 */
+
+int gear_ex_profile_ready(const gear_run *r, const exact_energy *e)
+{
+    (void)r;
+    (void)e;
+    return 0;
+}
+
+int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
+                           gear_row_sink sink, void *ctx, gear_stats *st,
+                           char *msg)
+{
+    (void)e;
+    return gear_solve_exact(r, sink, ctx, st, msg);
+}
+
+#endif

@@ -10,6 +10,7 @@
 #ifndef GEAR_EXACT_ENERGY_INTERNAL_H
 #define GEAR_EXACT_ENERGY_INTERNAL_H
 
+#include "gear/gear_discrete.h"
 #include "gear_run.h"
 
 #define GEAR_EX_NZ 6
@@ -35,6 +36,63 @@ int gear_ex_init(const gear_run *r, exact_energy *e);
  * infinity along w' = A w. */
 double gear_ex_quad_form(const exact_energy *e, int i,
                          const double w[GEAR_EX_NZ]);
+
+/* Inputs linear between the profiles' corners (no sine): the piece from
+ * ta, u = al + be s (s = t - ta; Tin, Tout, 1); the particular solution
+ * p0 + p1 s (its rates constant: p1's are 0); w = z - p at ta and its
+ * P-forms; r = ra + r1 s + r2 s^2 (r = w1 - k.v). */
+typedef struct ex_piece {
+    gear_time ta;
+    double al[3], be[3];
+    double p0[GEAR_EX_NZ], p1[GEAR_EX_NZ], wa[GEAR_EX_NZ];
+    double qa[3], ra, r1, r2;
+} ex_piece;
+
+/* The moments of e^{As} over [0, tau]: E = e^{tau A}, N[k] = int s^k e^{As}
+ * (k = 0, 1, 2), unscaled. */
+typedef struct ex_moments {
+    double tau;
+    double E[GEAR_EX_NZ][GEAR_EX_NZ], N[3][GEAR_EX_NZ][GEAR_EX_NZ];
+} ex_moments;
+
+/* What a step needs besides the moments. */
+typedef struct ex_model {
+    const gear_model *m;
+    const exact_energy *e;
+    double Ainv[GEAR_EX_NZ][GEAR_EX_NZ]; /* the block's A^-1 */
+    double Bz[GEAR_EX_NZ][3]; /* the block's input columns (Tin, Tout, 1) */
+    double k[3];              /* w1 = r + k.(v1, vd, v2) */
+    double rr[3];             /* r' = rr . u */
+    double c4[3];             /* w4 = R w1 + c4 . v */
+    double R;
+    int sine; /* a sine profile: the midpoint sample (profile_step) */
+    double Pu[3][GEAR_EX_NZ][GEAR_EX_NZ]; /* the P_i on w itself */
+    int ramps;              /* no sine: the inputs linear between corners */
+    ex_moments mh;          /* for the whole step */
+    ex_moments mc;          /* for the last corner piece */
+    double sum[5], comp[5]; /* the terms, compensated (Neumaier) */
+    ex_piece pc;            /* ramps: the open piece */
+} ex_model;
+
+/* Shared by gear_solve_exact_profile.c (the set-up, the run) and
+ * gear_solve_exact_pieces.c (the terms). */
+int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e);
+void gear_ex_moments(const exact_energy *e, double tau, ex_moments *o);
+/* int_0^S a(s) b(s) ds, coefficients by power; tq[n] = S^(n+1) / (n+1) */
+double gear_ex_pint(const double *a, int na, const double *b, int nb,
+                    const double *tq);
+void gear_ex_mat_vec(const double *M, const double *v, double *out);
+void gear_ex_add_term(ex_model *x, int i, double v);
+/* z of a state, and r = w1 - k.v */
+double gear_ex_state_z(const ex_model *x, const gear_state *s,
+                       double z[GEAR_EX_NZ]);
+/* One step of the run (gear_discrete_step) with its terms: curved inputs
+ * (sine) step by step; linear ones piece by piece (start first). */
+void gear_ex_step_curved(ex_model *x, gear_discrete *ds);
+void gear_ex_ramps_start(ex_model *x, const gear_discrete *ds);
+void gear_ex_step_ramps(ex_model *x, gear_discrete *ds);
+/* The terms from 0 to the stepper's current point (q[0..4]). */
+void gear_ex_terms_now(const ex_model *x, const gear_discrete *ds, double q[5]);
 
 /* Time-varying torques (profiles): 1 when the path applies (e set up,
  * the block's A invertible), and the run with the terms. */

@@ -46,29 +46,6 @@
 
 #define NZ GEAR_EX_NZ
 
-/* The moments of e^{As} over [0, tau]: E = e^{tau A}, N[k] = int s^k e^{As}
- * (k = 0, 1, 2), unscaled. */
-typedef struct ex_moments {
-    double tau;
-    double E[NZ][NZ], N[3][NZ][NZ];
-} ex_moments;
-
-/* What a step needs besides the moments. */
-typedef struct ex_model {
-    const gear_model *m;
-    const exact_energy *e;
-    double Ainv[NZ][NZ]; /* the block's A^-1 */
-    double Bz[NZ][3];    /* the block's input columns (Tin, Tout, 1) */
-    double k[3];         /* w1 = r + k.(v1, vd, v2) */
-    double rr[3];        /* r' = rr . u */
-    double c4[3];        /* w4 = R w1 + c4 . v */
-    double R;
-    int sine;      /* a sine profile: the midpoint sample (profile_step) */
-    ex_moments mh; /* for the whole step */
-    ex_moments mc; /* for the last corner piece */
-    double sum[6], comp[6]; /* the terms, compensated (Neumaier) */
-} ex_model;
-
 typedef long double ld;
 
 static void mat_mul(ld a[NZ][NZ], ld b[NZ][NZ], ld out[NZ][NZ])
@@ -104,7 +81,7 @@ static void mat_mul_add(ld M[NZ][NZ], ld a[NZ][NZ], ld b[NZ][NZ],
 /* The moments for tau, on the balanced block (the time in units of
  * 1 / sigma), then unscaled: A = sigma S Ah S^-1, so N_k(A) =
  * S N_k(sigma Ah) S^-1. */
-static void moments(const exact_energy *e, double tau, ex_moments *o)
+void gear_ex_moments(const exact_energy *e, double tau, ex_moments *o)
 {
     ld X[NZ][NZ], T[NZ][NZ], U[NZ][NZ], E[NZ][NZ], N[3][NZ][NZ];
     ld N0[NZ][NZ], N1[NZ][NZ], N2[NZ][NZ], t = (ld)tau, a, b;
@@ -227,7 +204,7 @@ static int invert(double A[NZ][NZ], double out[NZ][NZ])
 
 /* The block's A, B_z, A^-1, the momentum identity's k and rr, and the
  * check that w1 - k.v is driven by the inputs alone. */
-static int ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
+int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
 {
     double A[GEAR_NX][GEAR_NX], B[GEAR_NX][3], Az[NZ][NZ], S[3][3], det;
     const gear_model *m = &r->model;
@@ -296,19 +273,28 @@ static int ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
     x->c4[2] = -1.0;
     x->sine =
         m->tin.kind == GEAR_PROFILE_SINE || m->tout.kind == GEAR_PROFILE_SINE;
+    x->ramps = !x->sine;
+    for (i = 0; i < 3; ++i) { /* P_i on w itself: P / (scale scale^T) */
+        for (j = 0; j < NZ; ++j) {
+            int l;
+            for (l = 0; l < NZ; ++l) {
+                x->Pu[i][j][l] = e->P[i][j][l] / (e->scale[j] * e->scale[l]);
+            }
+        }
+    }
     return 0;
 }
 
 int gear_ex_profile_ready(const gear_run *r, const exact_energy *e)
 {
     static ex_model x;
-    return ex_model_init(&x, r, e) == 0;
+    return gear_ex_model_init(&x, r, e) == 0;
 }
 
 /* int_0^tau a(s) b(s) ds of two polynomials (coefficients by power);
  * tq[n] = tau^(n+1) / (n+1). */
-static double pint(const double *a, int na, const double *b, int nb,
-                   const double *tq)
+double gear_ex_pint(const double *a, int na, const double *b, int nb,
+                    const double *tq)
 {
     double s = 0.0;
     int i, j;
@@ -321,7 +307,7 @@ static double pint(const double *a, int na, const double *b, int nb,
 }
 
 /* out = M v, M row-major NZ x NZ */
-static void mat_vec(const double *M, const double *v, double *out)
+void gear_ex_mat_vec(const double *M, const double *v, double *out)
 {
     int i, j;
     for (i = 0; i < NZ; ++i) {
@@ -333,7 +319,7 @@ static void mat_vec(const double *M, const double *v, double *out)
     }
 }
 
-static void add_term(ex_model *x, int i, double v)
+void gear_ex_add_term(ex_model *x, int i, double v)
 {
     const double s = x->sum[i] + v;
     x->comp[i] +=
@@ -341,194 +327,16 @@ static void add_term(ex_model *x, int i, double v)
     x->sum[i] = s;
 }
 
-/* The input polynomial of the piece from t of length len, as profile_step
- * samples it: u(s) = a + b s + c s^2 (Tin, Tout, 1). */
-static void piece_inputs(const ex_model *x, gear_time t, gear_real len,
-                         double a[3], double b[3], double c[3])
-{
-    const gear_time t_mid = t + (gear_time)(GEAR_R(0.5) * len);
-    gear_real u0[2], u1[2], du[2], dd[2] = {GEAR_R(0.0), GEAR_R(0.0)};
-    const double il = 1.0 / (double)len;
-    int i;
-    gear_model_torques(x->m, t, t_mid, &u0[0], &u0[1]);
-    gear_model_torques(x->m, t + (gear_time)len, t_mid, &u1[0], &u1[1]);
-    du[0] = u1[0] - u0[0];
-    du[1] = u1[1] - u0[1];
-    if (x->sine) {
-        gear_real um[2];
-        gear_model_torques(x->m, t_mid, t_mid, &um[0], &um[1]);
-        dd[0] = (u0[0] - GEAR_R(2.0) * um[0]) + u1[0];
-        dd[1] = (u0[1] - GEAR_R(2.0) * um[1]) + u1[1];
-    }
-    /* u(sigma) = u0 + sigma du + (2 sigma^2 - 2 sigma) dd, sigma = s/len */
-    for (i = 0; i < 2; ++i) {
-        a[i] = (double)u0[i];
-        b[i] = ((double)du[i] - 2.0 * (double)dd[i]) * il;
-        c[i] = 2.0 * (double)dd[i] * il * il;
-    }
-    a[2] = 1.0;
-    b[2] = 0.0;
-    c[2] = 0.0;
-}
-
-/* One piece [0, tau] from z0 (and r0 = w1 - k.v there) to z1 (the run's
- * end point, or NULL: computed here into z_end); the terms added; returns
- * r at the end. */
-static double piece(ex_model *x, const ex_moments *mo, const double z0[NZ],
-                    double r0, const double *z1, double z_end[NZ], gear_time t,
-                    gear_real len)
-{
-    const exact_energy *e = x->e;
-    const double tau = mo->tau;
-    double a[3], b[3], c[3], g[3][NZ], p[3][NZ], w0[NZ], wt[NZ], M[3][NZ];
-    double tq[7], v[NZ], ws[NZ], rpoly[4], rates_int[2][3];
-    int i, j, l;
-    piece_inputs(x, t, len, a, b, c);
-    for (i = 0; i < NZ; ++i) {
-        g[0][i] = x->Bz[i][0] * a[0] + x->Bz[i][1] * a[1] + x->Bz[i][2];
-        g[1][i] = x->Bz[i][0] * b[0] + x->Bz[i][1] * b[1];
-        g[2][i] = x->Bz[i][0] * c[0] + x->Bz[i][1] * c[1];
-    }
-    /* p2 = -A^-1 g2, p1 = A^-1 (2 p2 - g1), p0 = A^-1 (p1 - g0) */
-    for (i = 0; i < NZ; ++i) {
-        v[i] = -g[2][i];
-    }
-    mat_vec(&x->Ainv[0][0], v, p[2]);
-    for (i = 0; i < NZ; ++i) {
-        v[i] = 2.0 * p[2][i] - g[1][i];
-    }
-    mat_vec(&x->Ainv[0][0], v, p[1]);
-    for (i = 0; i < NZ; ++i) {
-        v[i] = p[1][i] - g[0][i];
-    }
-    mat_vec(&x->Ainv[0][0], v, p[0]);
-    for (i = 0; i < NZ; ++i) {
-        w0[i] = z0[i] - p[0][i];
-    }
-    for (l = 0; l < 3; ++l) {
-        mat_vec(&mo->N[l][0][0], w0, M[l]);
-    }
-    if (z1 == NULL) {
-        mat_vec(&mo->E[0][0], w0, z_end);
-        for (i = 0; i < NZ; ++i) {
-            z_end[i] += p[0][i] + tau * (p[1][i] + tau * p[2][i]);
-        }
-        z1 = z_end;
-    }
-    for (i = 0; i < NZ; ++i) {
-        wt[i] = z1[i] - (p[0][i] + tau * (p[1][i] + tau * p[2][i]));
-    }
-    tq[0] = tau;
-    for (i = 1; i < 7; ++i) {
-        tq[i] = tq[i - 1] * tau * (double)i / (double)(i + 1);
-    }
-    /* the dissipations: int v_i^2 for v1, vd, v2 */
-    for (j = 0; j < 3; ++j) {
-        const int zi = 3 + j;
-        const double pi[3] = {p[0][zi], p[1][zi], p[2][zi]};
-        double q0, q1;
-        for (i = 0; i < NZ; ++i) {
-            ws[i] = w0[i] / e->scale[i];
-        }
-        q0 = gear_ex_quad_form(e, j, ws);
-        for (i = 0; i < NZ; ++i) {
-            ws[i] = wt[i] / e->scale[i];
-        }
-        q1 = gear_ex_quad_form(e, j, ws);
-        v[j] = (q0 - q1) +
-               2.0 * (pi[0] * M[0][zi] + pi[1] * M[1][zi] + pi[2] * M[2][zi]) +
-               pint(pi, 3, pi, 3, tq);
-    }
-    add_term(x, 2, (double)x->m->p->qc * v[0]);
-    add_term(x, 3, (double)x->m->p->qc * v[2]);
-    add_term(x, 4, (double)x->m->p->qmb * v[1]);
-    /* the works: int T w1 = int T r + k . int T v; w4 = R w1 + c4 . v */
-    rpoly[0] = r0;
-    rpoly[1] = x->rr[0] * a[0] + x->rr[1] * a[1] + x->rr[2];
-    rpoly[2] = 0.5 * (x->rr[0] * b[0] + x->rr[1] * b[1]);
-    rpoly[3] = (x->rr[0] * c[0] + x->rr[1] * c[1]) / 3.0;
-    for (l = 0; l < 2; ++l) {
-        const double T[3] = {a[l], b[l], c[l]};
-        double tw1 = pint(T, 3, rpoly, 4, tq);
-        for (j = 0; j < 3; ++j) {
-            const int zi = 3 + j;
-            const double pj[3] = {p[0][zi], p[1][zi], p[2][zi]};
-            rates_int[l][j] = T[0] * M[0][zi] + T[1] * M[1][zi] +
-                              T[2] * M[2][zi] + pint(T, 3, pj, 3, tq);
-            tw1 += x->k[j] * rates_int[l][j];
-        }
-        if (l == 0) {
-            add_term(x, 0, tw1);
-        } else {
-            add_term(x, 1,
-                     -(x->R * tw1 + x->c4[0] * rates_int[1][0] +
-                       x->c4[1] * rates_int[1][1] +
-                       x->c4[2] * rates_int[1][2]));
-        }
-    }
-    return r0 + tau * (rpoly[1] + tau * (rpoly[2] + tau * rpoly[3]));
-}
-
-/* z and r = w1 - k.v of a state. */
-static double state_z(const ex_model *x, const gear_state *s, double z[NZ])
-{
-    int i;
-    for (i = 0; i < NZ; ++i) {
-        z[i] = (double)s->x[gear_ex_z_of[i]];
-    }
-    return ((double)s->x[GEAR_X_W1] + (double)s->w1_lo) -
-           (x->k[0] * z[3] + x->k[1] * z[4] + x->k[2] * z[5]);
-}
-
-/* One step of the run with its terms: the pieces gear_corner_split takes
- * (a corner strictly inside splits it), then the run's own step. */
-static void step_with_terms(ex_model *x, gear_discrete *ds)
-{
-    const gear_time t0 = gear_discrete_time(ds);
-    const gear_time t_end = ds->t0 + (gear_time)(ds->n + 1u) * (gear_time)ds->h;
-    double z[NZ], zn[NZ], z1[NZ];
-    const double r0 = state_z(x, &ds->s, z);
-    gear_time nc = ds->next_corner, t = t0;
-    double r = r0;
-    if (nc > t && nc < t_end) {
-        while (nc > t && nc < t_end) {
-            const gear_real len = (gear_real)(nc - t);
-            if (len > GEAR_R(0.0)) {
-                moments(x->e, (double)len, &x->mc);
-                r = piece(x, &x->mc, z, r, NULL, zn, t, len);
-                memcpy(z, zn, sizeof z);
-            }
-            t = nc;
-            nc = gear_model_next_corner(x->m, nc);
-        }
-        gear_discrete_step(ds);
-        (void)state_z(x, &ds->s, z1);
-        {
-            const gear_real len = (gear_real)(t_end - t);
-            if (len > GEAR_R(0.0)) {
-                moments(x->e, (double)len, &x->mc);
-                (void)piece(x, &x->mc, z, r, z1, zn, t, len);
-            }
-        }
-        return;
-    }
-    gear_discrete_step(ds);
-    (void)state_z(x, &ds->s, z1);
-    (void)piece(x, &x->mh, z, r0, z1, zn, t0, ds->c.h_r);
-}
-
-/* The row of state s at t_row with the terms so far (the elastic energy of
- * the mesh: kmb (d^2 - d0^2) / 2 from the first row's deflection). */
-static int put_row(const gear_run *r, const ex_model *x, const gear_state *s,
-                   double t_row, double d0, gear_row_sink sink, void *ctx,
-                   char *msg)
+/* The row of the stepper's state at t_row with the terms so far (the
+ * elastic energy of the mesh: kmb (d^2 - d0^2) / 2 from the first row's
+ * deflection). */
+static int put_row(const gear_run *r, const ex_model *x,
+                   const gear_discrete *ds, double t_row, double d0,
+                   gear_row_sink sink, void *ctx, char *msg)
 {
     gear_row row;
-    int i;
-    gear_run_row(r, s, t_row, &row);
-    for (i = 0; i < 5; ++i) {
-        row.q[i] = x->sum[i] + x->comp[i];
-    }
+    gear_run_row(r, &ds->s, t_row, &row);
+    gear_ex_terms_now(x, ds, row.q);
     row.q[5] = 0.5 * r->model.p->kmb * (row.mesh_deflection_m - d0) *
                (row.mesh_deflection_m + d0);
     if (sink(ctx, &row) != 0) {
@@ -549,7 +357,7 @@ int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
     uint64_t k, i;
     double d0 = 0.0;
     int err;
-    if (ex_model_init(&x, r, e) != 0) {
+    if (gear_ex_model_init(&x, r, e) != 0) {
         return gear_solve_exact(r, sink, ctx, st, msg);
     }
     /* as gear_solve_exact: the same stepper, the same rows */
@@ -562,11 +370,19 @@ int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
     snprintf(st->desc, sizeof st->desc,
              "exact (e^{hA}, first-order hold), h = %.6g s (%llu per output)",
              h, (unsigned long long)per_row);
-    moments(e, (double)ds.c.h_r, &x.mh);
+    if (x.ramps) {
+        gear_ex_ramps_start(&x, &ds);
+    } else {
+        gear_ex_moments(e, (double)ds.c.h_r, &x.mh);
+    }
     for (k = 0; k < r->n_rows; ++k) {
         if (k > 0) {
             for (i = 0; i < per_row; ++i) {
-                step_with_terms(&x, &ds);
+                if (x.ramps) {
+                    gear_ex_step_ramps(&x, &ds);
+                } else {
+                    gear_ex_step_curved(&x, &ds);
+                }
             }
             if (!gear_state_finite(&ds.s)) {
                 snprintf(msg, GEAR_CASE_MSG,
@@ -577,8 +393,8 @@ int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
         } else {
             d0 = (double)ds.s.x[GEAR_X_D];
         }
-        if (put_row(r, &x, &ds.s, gear_run_row_time(r, k), d0, sink, ctx,
-                    msg) != 0) {
+        if (put_row(r, &x, &ds, gear_run_row_time(r, k), d0, sink, ctx, msg) !=
+            0) {
             return 1;
         }
     }

@@ -389,14 +389,24 @@ def test_profile_terms_match_quadrature_of_the_run(tmp_path, case, solver):
         assert rel(rb, r6) < REF_TOL, (k, rb, r6)
         ref[k] = rb
     check(terms, ref, "profile %s %s" % (case, solver))
-    if solver == "exact" and case == "pwl":
-        # the exact solver at its default step (output_dt = 1e-4 s, the
-        # corners at 7.0005 and 12.0003 ms inside steps, which it splits):
-        # with ramps its points are samples of the one exact solution, so
-        # the same reference holds; the CSV again that of the plain run
+    if solver == "exact":
+        # the exact solver at its default step, the corners inside steps
+        # (which it splits): pwl: output_dt = 1e-4 s, and with ramps its
+        # points are samples of the one exact solution, so the same
+        # reference holds; sine: the automatic step output_dt / 7, where
+        # the quadratic through each step's three torque samples is within
+        # 2e-11 of the sine (gear_discrete.h: 4.7e-8 normalised at 1e-4 s,
+        # 4th order), so its trajectory is the fine run's to that, and the
+        # reference holds again; the CSV again that of the plain run
         coarse = ["--t-end", "0.02", "--solver", "exact"]
         terms_c, _ = run_summary(str(params), coarse, tmp_path)
-        assert "step by step in closed form" in open(tmp_path / "stderr.txt").read()
-        check(terms_c, ref, "profile pwl exact, default step")
+        err = open(tmp_path / "stderr.txt").read()
+        assert "step by step in closed form" in err
+        check(terms_c, ref, "profile %s exact, default step" % case)
+        # and the balance of the run's own trajectory closes (the terms
+        # and the energies at its end points: 2e-16 pwl, 5e-15 sine)
+        resid = float(re.search(r"= ([-+0-9.e]+) of the input work", err).group(1))
+        print("profile %s exact, default step: residual %.3g of the input work" % (case, resid))
+        assert resid < 1e-12
         subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + coarse, check=True)
         assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()

@@ -31,6 +31,10 @@ typedef struct exact_energy {
  * closed linear block this needs. */
 int gear_ex_init(const gear_run *r, exact_energy *e);
 
+/* x = m^-1 rhs (m 3 x 3 row-major; Cramer's rule): 0, or -1 when m is
+ * singular. */
+int gear_ex_solve3(const double *m, const double rhs[3], double x[3]);
+
 /* (w / scale)^T P_i (w / scale) for the rate i (0: v1, 1: vd, 2: v2),
  * with w already divided by scale: the integral of w_i^2 from here to
  * infinity along w' = A w. */

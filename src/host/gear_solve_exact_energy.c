@@ -228,6 +228,31 @@ static int lyap_solve(const long double *M, const long double *LU,
     return 0;
 }
 
+/* The determinant of a 3 x 3 matrix, row-major. */
+static double det3(const double *m)
+{
+    return m[0] * (m[4] * m[8] - m[5] * m[7]) -
+           m[1] * (m[3] * m[8] - m[5] * m[6]) +
+           m[2] * (m[3] * m[7] - m[4] * m[6]);
+}
+
+int gear_ex_solve3(const double *m, const double rhs[3], double x[3])
+{
+    const double det = det3(m);
+    int i, k;
+    if (!(fabs(det) > 0.0) || !isfinite(det)) {
+        return -1;
+    }
+    for (k = 0; k < 3; ++k) { /* Cramer's rule */
+        double c[9];
+        for (i = 0; i < 9; ++i) {
+            c[i] = i % 3 == k ? rhs[i / 3] : m[i];
+        }
+        x[k] = det3(c) / det;
+    }
+    return 0;
+}
+
 int gear_ex_init(const gear_run *r, exact_energy *e)
 {
     static long double M[NK * NK], LU[NK * NK];
@@ -263,26 +288,11 @@ int gear_ex_init(const gear_run *r, exact_energy *e)
         }
         rhs[i] = -b[3 + i];
     }
-    {
-        const double det = s[0][0] * (s[1][1] * s[2][2] - s[1][2] * s[2][1]) -
-                           s[0][1] * (s[1][0] * s[2][2] - s[1][2] * s[2][0]) +
-                           s[0][2] * (s[1][0] * s[2][1] - s[1][1] * s[2][0]);
-        if (!(fabs(det) > 0.0) || !isfinite(det)) {
-            return -1;
-        }
-        for (k = 0; k < 3; ++k) {
-            double c[3][3];
-            for (i = 0; i < 3; ++i) {
-                for (j = 0; j < 3; ++j) {
-                    c[i][j] = j == k ? rhs[i] : s[i][j];
-                }
-            }
-            e->zstar[k] = (c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) -
-                           c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0]) +
-                           c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])) /
-                          det;
-            e->zstar[3 + k] = 0.0;
-        }
+    if (gear_ex_solve3(&s[0][0], rhs, e->zstar) != 0) {
+        return -1;
+    }
+    for (k = 0; k < 3; ++k) {
+        e->zstar[3 + k] = 0.0;
     }
     /* P of the scaled, time-scaled system: integral z_i^2 dt =
      * scale_i^2 / sigma (what gear_ex_quad_form returns) */

@@ -206,7 +206,7 @@ static int invert(double A[NZ][NZ], double out[NZ][NZ])
  * check that w1 - k.v is driven by the inputs alone. */
 int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
 {
-    double A[GEAR_NX][GEAR_NX], B[GEAR_NX][3], Az[NZ][NZ], S[3][3], det;
+    double A[GEAR_NX][GEAR_NX], B[GEAR_NX][3], Az[NZ][NZ], S[3][3], rhs[3];
     const gear_model *m = &r->model;
     int i, j;
     memset(x, 0, sizeof *x);
@@ -230,25 +230,11 @@ int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
             S[i][j] = A[gear_ex_z_of[3 + j]][gear_ex_z_of[i]]; /* S = A_v,s^T */
         }
     }
-    det = S[0][0] * (S[1][1] * S[2][2] - S[1][2] * S[2][1]) -
-          S[0][1] * (S[1][0] * S[2][2] - S[1][2] * S[2][0]) +
-          S[0][2] * (S[1][0] * S[2][1] - S[1][1] * S[2][0]);
-    if (!(fabs(det) > 0.0) || !isfinite(det)) {
-        return -1;
-    }
     for (j = 0; j < 3; ++j) {
-        double c[3][3], rhs[3];
-        int a, b;
-        for (a = 0; a < 3; ++a) {
-            rhs[a] = A[GEAR_X_W1][gear_ex_z_of[a]];
-            for (b = 0; b < 3; ++b) {
-                c[a][b] = b == j ? rhs[a] : S[a][b];
-            }
-        }
-        x->k[j] = (c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) -
-                   c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0]) +
-                   c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])) /
-                  det;
+        rhs[j] = A[GEAR_X_W1][gear_ex_z_of[j]];
+    }
+    if (gear_ex_solve3(&S[0][0], rhs, x->k) != 0) {
+        return -1;
     }
     /* the rates' columns too (and th1, w1: none), to rounding */
     for (i = 0; i < GEAR_NX; ++i) {
@@ -352,24 +338,15 @@ int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
 {
     static ex_model x; /* 2 KB of moments: not on the stack */
     gear_discrete ds;
-    const double h = gear_exact_step(r);
-    const uint64_t per_row = (uint64_t)floor(r->c->output_dt / h + 0.5);
-    uint64_t k, i;
+    uint64_t per_row, k, i;
     double d0 = 0.0;
-    int err;
     if (gear_ex_model_init(&x, r, e) != 0) {
         return gear_solve_exact(r, sink, ctx, st, msg);
     }
     /* as gear_solve_exact: the same stepper, the same rows */
-    err =
-        gear_discrete_init(&ds, &r->model, &r->s0, h, 0.0, GEAR_DISCRETE_EXACT);
-    if (err != GEAR_OK) {
-        snprintf(msg, GEAR_CASE_MSG, "exact: %s", gear_strerror(err));
+    if (gear_exact_stepper(r, &ds, &per_row, st, msg) != 0) {
         return 1;
     }
-    snprintf(st->desc, sizeof st->desc,
-             "exact (e^{hA}, first-order hold), h = %.6g s (%llu per output)",
-             h, (unsigned long long)per_row);
     if (x.ramps) {
         gear_ex_ramps_start(&x, &ds);
     } else {

@@ -88,13 +88,12 @@ double gear_exact_step(const gear_run *r)
     return r->h_exact; /* dt, or automatic (gear_run_step.c) */
 }
 
-int gear_solve_exact(const gear_run *r, gear_row_sink sink, void *ctx,
-                     gear_stats *st, char *msg)
+int gear_exact_stepper(const gear_run *r, gear_discrete *ds, uint64_t *per_row,
+                       gear_stats *st, char *msg)
 {
-    gear_discrete ds;
     const double h = gear_exact_step(r);
-    const uint64_t per_row = (uint64_t)floor(r->c->output_dt / h + 0.5);
     int err;
+    *per_row = (uint64_t)floor(r->c->output_dt / h + 0.5);
     if (!gear_model_is_linear(&r->model)) {
         snprintf(msg, GEAR_CASE_MSG,
                  "exact: needs the linear model (constant mesh stiffness, no "
@@ -102,14 +101,25 @@ int gear_solve_exact(const gear_run *r, gear_row_sink sink, void *ctx,
         return 1;
     }
     err =
-        gear_discrete_init(&ds, &r->model, &r->s0, h, 0.0, GEAR_DISCRETE_EXACT);
+        gear_discrete_init(ds, &r->model, &r->s0, h, 0.0, GEAR_DISCRETE_EXACT);
     if (err != GEAR_OK) {
         snprintf(msg, GEAR_CASE_MSG, "exact: %s", gear_strerror(err));
         return 1;
     }
     snprintf(st->desc, sizeof st->desc,
              "exact (e^{hA}, first-order hold), h = %.6g s (%llu per output)",
-             h, (unsigned long long)per_row);
+             h, (unsigned long long)*per_row);
+    return 0;
+}
+
+int gear_solve_exact(const gear_run *r, gear_row_sink sink, void *ctx,
+                     gear_stats *st, char *msg)
+{
+    gear_discrete ds;
+    uint64_t per_row;
+    if (gear_exact_stepper(r, &ds, &per_row, st, msg) != 0) {
+        return 1;
+    }
     if (run_rows(r, &ds, per_row, "exact", sink, ctx, msg) != 0) {
         return 1;
     }

@@ -21,6 +21,11 @@ int gear_solve_rk4_fast(const gear_run *r, gear_row_sink sink, void *ctx,
 /* `--solver exact`: the exact discretisation with step dt when given, else
  * output_dt (one step per row). Exact to round-off for const, pwl and file
  * profiles (a corner inside a step splits it); sine: see gear_discrete.h. */
+/* The exact solver's stepper for run r (the step and per_row steps a
+ * row, st->desc set): 0, or 1 with msg (also for the nonlinear model). */
+int gear_exact_stepper(const gear_run *r, gear_discrete *ds, uint64_t *per_row,
+                       gear_stats *st, char *msg);
+
 int gear_solve_exact(const gear_run *r, gear_row_sink sink, void *ctx,
                      gear_stats *st, char *msg);
 

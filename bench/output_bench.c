@@ -17,7 +17,8 @@
  *      exact (its terms in closed form), 1 s to a file and the whole
  *      process of the 0.05 s case; and 1 s of PARAMS with Tin_profile a
  *      ramp and a sine (the propagator with time-varying torques; and
- *      --solver exact, its terms in closed form step by step).
+ *      --solver exact, its terms in closed form step by step); --solver
+ *      arkode, 1 s of PARAMS (the terms at ARKode's own stages).
  * Usage: output_bench GEARC PARAMS [RUNS [BACKLASH]]
  */
 #define _POSIX_C_SOURCE 200809L
@@ -325,6 +326,14 @@ int main(int argc, char **argv)
         with_summary("--solver exact, whole process (501 rows)", plain05,
                      runs * 3);
     }
+    {
+        /* ARKode (no line when not built in: the runs fail): the terms at
+         * its own stages */
+        char *plain_a[] = {gearc,     "--batch", params, "--solver", "arkode",
+                           "--t-end", "1",       "-o",   out,        NULL};
+        with_summary("--solver arkode, 1 s to a file", plain_a,
+                     runs > 7 ? 7 : runs);
+    }
     bench_profiles(gearc, params, tmp, out, runs > 7 ? 7 : runs);
     {
         char backlash[4096];
@@ -349,6 +358,17 @@ int main(int argc, char **argv)
                 printf("0.2 s of %s (contact damping) with --summary / "
                        "without: %.1f ms / %.1f ms = %.2f (target <= 1.15)\n",
                        backlash, 1e3 * a, 1e3 * b, a / b);
+            }
+            {
+                char *plain_a[] = {
+                    gearc,      "--batch", backlash,
+                    "--t-end",  "0.2",     "--output-dt",
+                    "1e-4",     "--set",   "backlash_damping=contact",
+                    "--solver", "arkode",  "-o",
+                    out,        NULL};
+                with_summary("--solver arkode, 0.2 s of the backlash case "
+                             "(contact damping)",
+                             plain_a, runs > 5 ? 5 : runs);
             }
         }
     }

@@ -286,37 +286,44 @@ void gear_energy_from_run(const gear_run *r, const gear_row *last, long steps,
 
 void gear_energy_print(const gear_energy *e, FILE *f)
 {
-    fprintf(f,
-            e->one_pass == 3
-                ? "energy balance over 0..%.6g s (exact, %ld steps: integrated "
-                  "alongside the run, from its own points: works from the "
-                  "angles turned, the dissipations in closed form by the "
-                  "Lyapunov equation of the vibration block, exact between "
-                  "the points):\n"
-            : e->one_pass == 5
-                ? "energy balance over 0..%.6g s (exact, %ld steps: integrated "
-                  "alongside the run, step by step in closed form on its own "
-                  "trajectory: the input polynomials' particular solutions, "
-                  "the Lyapunov equation of the vibration block and the "
-                  "moments of e^{sA}, exact between the points):\n"
-            : e->one_pass == 4
-                ? "energy balance over 0..%.6g s (RK4, %ld steps: integrated "
-                  "alongside the run, on its own steps: all terms by "
-                  "Gregory's rule between the profiles' corners, a step "
-                  "with a corner inside or a piece change by its stage "
-                  "quadrature):\n"
-            : e->one_pass == 2
-                ? "energy balance over 0..%.6g s (RK4, %ld steps: integrated "
-                  "alongside the run, on its own steps: works from the "
-                  "angles turned, the other terms by Gregory's rule, a step "
-                  "with a piece change by its stage quadrature):\n"
-            : e->one_pass
-                ? "energy balance over 0..%.6g s (RK4, %ld steps: integrated "
-                  "alongside the run, through its own steps and substeps):\n"
-                : "energy balance over 0..%.6g s (RK4, %ld steps, the "
-                  "integrals as extra states: a second pass, as the run's "
-                  "solver is not RK4):\n",
-            e->t_end, e->steps);
+    fprintf(
+        f,
+        e->one_pass == 3
+            ? "energy balance over 0..%.6g s (exact, %ld steps: integrated "
+              "alongside the run, from its own points: works from the "
+              "angles turned, the dissipations in closed form by the "
+              "Lyapunov equation of the vibration block, exact between "
+              "the points):\n"
+        : e->one_pass == 6
+            ? "energy balance over 0..%.6g s (arkode, %ld steps: integrated "
+              "alongside the run through ARKode's own steps: the "
+              "integrands at each accepted step's stages with the "
+              "method's weights, as components of y would be, the "
+              "steps and the error norm untouched):\n"
+        : e->one_pass == 5
+            ? "energy balance over 0..%.6g s (exact, %ld steps: integrated "
+              "alongside the run, step by step in closed form on its own "
+              "trajectory: the input polynomials' particular solutions, "
+              "the Lyapunov equation of the vibration block and the "
+              "moments of e^{sA}, exact between the points):\n"
+        : e->one_pass == 4
+            ? "energy balance over 0..%.6g s (RK4, %ld steps: integrated "
+              "alongside the run, on its own steps: all terms by "
+              "Gregory's rule between the profiles' corners, a step "
+              "with a corner inside or a piece change by its stage "
+              "quadrature):\n"
+        : e->one_pass == 2
+            ? "energy balance over 0..%.6g s (RK4, %ld steps: integrated "
+              "alongside the run, on its own steps: works from the "
+              "angles turned, the other terms by Gregory's rule, a step "
+              "with a piece change by its stage quadrature):\n"
+        : e->one_pass
+            ? "energy balance over 0..%.6g s (RK4, %ld steps: integrated "
+              "alongside the run, through its own steps and substeps):\n"
+            : "energy balance over 0..%.6g s (RK4, %ld steps, the "
+              "integrals as extra states: a second pass, as the run's "
+              "solver is not RK4):\n",
+        e->t_end, e->steps);
     /* the terms in full (the shortest decimals that read back to them):
      * a reader can check them against a quadrature of the CSV */
     char b[10][GEAR_FMT_MAX];

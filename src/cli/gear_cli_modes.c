@@ -1,5 +1,6 @@
 /* gear_cli_modes.c - the table of modes and solvers the CLI dispatches to. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -167,6 +168,15 @@ gear_solver_fn gear_cli_summary_prepare(gear_run *r, gear_solver_fn solver,
         *one_pass = points ? 2 : 4;
         return propagator ? solver : gear_solve_rk4_energy;
     }
+#ifdef GEARC_HAVE_SUNDIALS
+    if (solver == gear_solve_arkode && GEAR_NQ >= 6) {
+        /* the terms at ARKode's own stages (src/offline), the steps
+         * untouched */
+        gear_energy_attach(&r->model);
+        *one_pass = 6;
+        return solver;
+    }
+#endif
     if (solver == gear_solve_exact && gear_exact_energy_ready(r)) {
         /* closed form from the run's own points (gear_solve_energy.h);
          * with time-varying torques step by step */
@@ -184,6 +194,12 @@ void gear_cli_summary_extra(const gear_run *r, const gear_stats *st,
 {
 #ifdef GEARC_HAVE_ANALYSIS
     gear_energy e;
+    if (one_pass && !isfinite(last->q[0])) {
+        /* the run could not carry its terms (ARKode's stages not found) */
+        fprintf(stderr, "energy balance: the terms could not be taken "
+                        "alongside the run; a second pass:\n");
+        one_pass = 0;
+    }
     if (one_pass) {
         gear_energy_from_run(r, last, st->steps, &e);
         e.one_pass = one_pass;

@@ -58,7 +58,8 @@ foreach(_t arkode nvecserial sunlinsoldense sunmatrixdense)
   endif()
 endforeach()
 
-add_library(gear_offline STATIC gear_arkode.c gear_arkode_setup.c)
+add_library(gear_offline STATIC gear_arkode.c gear_arkode_setup.c
+  gear_arkode_energy.c)
 target_include_directories(gear_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gear_offline PRIVATE ${GEARC_C_FLAGS})
 target_compile_definitions(gear_offline PUBLIC GEARC_HAVE_SUNDIALS)

@@ -100,11 +100,39 @@ static int emit(const ark_solver *a, const gear_run *r, double t_row,
         return nonfinite(a, t_row, msg);
     }
     gear_run_row(r, &s, t_row, &row);
+    if (a->en.on) {
+        gear_ark_energy_row(a, row.q);
+    }
     if (sink(ctx, &row) != 0) {
         snprintf(msg, GEAR_CASE_MSG, "output failed at t = %.6g s", row.t);
         return 1;
     }
     return 0;
+}
+
+/* ARKode from its current point to target (its stop time), as
+ * Evolve(ARK_NORMAL) would take it, but one step a call (ARK_ONE_STEP, the
+ * same steps) so that the energy terms see every accepted step; the
+ * library's per-call step limit kept by counting. */
+static int evolve_steps(ark_solver *a, double target, sunrealtype *tret,
+                        char *msg)
+{
+    long n = 0;
+    for (;;) {
+        const int flag = GEAR_ARK(a->stepper, Evolve)(a->mem, target, a->y,
+                                                      tret, ARK_ONE_STEP);
+        if (flag < 0) {
+            return gear_ark_fail(a, "Evolve", flag, (double)*tret, msg);
+        }
+        (void)gear_ark_energy_step(a, (double)*tret);
+        if (flag == ARK_TSTOP_RETURN || !((double)*tret < target)) {
+            return 0;
+        }
+        if (a->max_steps > 0 && ++n >= a->max_steps) {
+            return gear_ark_fail(a, "Evolve", ARK_TOO_MUCH_WORK, (double)*tret,
+                                 msg);
+        }
+    }
 }
 
 /* arkode, arkode-implicit: intervals between corners; inside one, a stop at
@@ -135,6 +163,7 @@ static int integrate_adaptive(ark_solver *a, const gear_run *r,
             }
         }
         a->d.t_seg = (gear_time)(0.5 * (t + t_end));
+        gear_ark_energy_restart(a, t);
         for (;;) {
             const double t_row = gear_run_row_time(r, k);
             const int at_row = t_row <= t_end + tiny;
@@ -146,10 +175,17 @@ static int integrate_adaptive(ark_solver *a, const gear_run *r,
                 ARK_CHECK(a, "SetStopTime",
                           GEAR_ARK(a->stepper, SetStopTime)(a->mem, target), t,
                           msg);
-                flag = GEAR_ARK(a->stepper, Evolve)(a->mem, target, a->y, &tret,
-                                                    ARK_NORMAL);
-                if (flag < 0) {
-                    return gear_ark_fail(a, "Evolve", flag, (double)tret, msg);
+                if (a->en.on) {
+                    if (evolve_steps(a, target, &tret, msg) != 0) {
+                        return 1;
+                    }
+                } else {
+                    flag = GEAR_ARK(a->stepper, Evolve)(a->mem, target, a->y,
+                                                        &tret, ARK_NORMAL);
+                    if (flag < 0) {
+                        return gear_ark_fail(a, "Evolve", flag, (double)tret,
+                                             msg);
+                    }
                 }
                 moved = 1;
                 t = target;
@@ -308,6 +344,7 @@ static int solve(const gear_run *r, ark_kind kind, const char *name,
     describe(&a, r, st);
     rc = gear_ark_setup(&a, r, msg);
     if (rc == 0) {
+        gear_ark_energy_init(&a);
         rc = kind == ARK_KIND_RK4 ? integrate_fixed(&a, r, sink, ctx, msg)
                                   : integrate_adaptive(&a, r, sink, ctx, msg);
     }

@@ -19,6 +19,26 @@ typedef enum ark_kind {
     ARK_KIND_RK4 = 2   /* arkode-rk4 */
 } ark_kind;
 
+/* --summary with `arkode` (the model's quad attached, GEAR_NQ >= 6): the
+ * energy terms integrated alongside the run through ARKode's own steps
+ * (gear_arkode_energy.c). The RHS records each call's (t, y); after each
+ * accepted step the stages of that step are found among the recent calls
+ * (their times t_n + c_i h, in order) and the integrands at them summed
+ * with the method's weights b_i, as ARKode would integrate them as extra
+ * components of y, without changing y, its error norm, or the steps. */
+#define ARK_RING 32 /* recent RHS calls kept (a step: 8 + interpolation) */
+#define ARK_NQ 6    /* the terms, gear_model.quad's order */
+typedef struct ark_energy {
+    int on;   /* capturing */
+    int lost; /* a step whose stages were not found: the terms are void */
+    unsigned n;
+    double t[ARK_RING], y[ARK_RING][GEAR_NX];
+    double t_n;         /* the last accepted point */
+    double g_n[ARK_NQ]; /* the integrands there (stage 0 of the next step) */
+    double sum[ARK_NQ], comp[ARK_NQ];
+    long steps_interval; /* steps since the last stop (max-steps check) */
+} ark_energy;
+
 /* user_data of the RHS: the model and the time that picks the torque
  * profiles' pieces for the current interval between corners. */
 typedef struct seg_data {
@@ -28,6 +48,7 @@ typedef struct seg_data {
     double th1_hi, th1_lo;      /* the angle base within one revolution:
                                    the mesh phase (gear_mesh) reads theta1 */
     double J[GEAR_NX][GEAR_NX]; /* arkode-implicit: the constant Jacobian */
+    ark_energy *en;             /* --summary: recording (else NULL) */
 } seg_data;
 
 /* The input shaft's angle and rate at the last stop, in the core's
@@ -54,6 +75,8 @@ typedef struct ark_solver {
     seg_data d;
     base_state base;
     long acc[C_N];
+    long max_steps; /* ARKode's limit per Evolve call (set_max_steps) */
+    ark_energy en;
 } ark_solver;
 
 /* msg (GEAR_CASE_MSG bytes) = "NAME: ARKode CALL failed with FLAG at t",
@@ -85,5 +108,15 @@ void gear_ark_fold(ark_solver *a);
  * theta1 as the core keeps it): 1, or 0 when it is not finite or out of
  * the core's range. */
 int gear_ark_current_state(const ark_solver *a, gear_state *s);
+
+/* gear_arkode_energy.c: the terms' capture for a (arkode, the model's
+ * quad attached: on); at a (re)start from a's current y at t; after an
+ * accepted step ending at t (the stages summed; 1 when they could not be
+ * found: the terms are then lost, reported by ark_energy_row as NaN); the
+ * row's q from the sums. */
+void gear_ark_energy_init(ark_solver *a);
+void gear_ark_energy_restart(ark_solver *a, double t);
+int gear_ark_energy_step(ark_solver *a, double t);
+void gear_ark_energy_row(const ark_solver *a, double *q);
 
 #endif /* GEAR_ARKODE_INTERNAL_H */

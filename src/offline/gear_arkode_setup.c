@@ -23,6 +23,11 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
     const seg_data *d = (const seg_data *)user_data;
     gear_real tin, tout, yc[GEAR_NX];
     memcpy(yc, N_VGetArrayPointer(y), sizeof yc);
+    if (d->en != NULL) { /* --summary: the call recorded (ark_energy) */
+        const unsigned k = d->en->n++ % ARK_RING;
+        d->en->t[k] = (double)t;
+        memcpy(d->en->y[k], yc, sizeof d->en->y[k]);
+    }
     yc[GEAR_X_TH1] += d->th1_hi + d->th1_lo; /* theta1 as the core has it */
     gear_model_torques(d->m, (gear_time)t, d->t_seg, &tin, &tout);
     gear_model_deriv(d->m, yc, tin, tout, N_VGetArrayPointer(ydot));
@@ -367,6 +372,7 @@ static int set_max_steps(ark_solver *a, const gear_run *r, char *msg)
                         ? (long)r->steps_per_row + 64L
                         : -1L;
     }
+    a->max_steps = max_steps;
     ARK_CHECK(a, "SetMaxNumSteps",
               GEAR_ARK(a->stepper, SetMaxNumSteps)(a->mem, max_steps), 0.0,
               msg);

@@ -233,7 +233,7 @@ def piecewise_integral(f, dl, b, h, contact_only, deg):
 
 
 @pytest.mark.parametrize("damping", ["contact", "always", "relative", "relative-contact",
-                                     "contact-sine"])
+                                     "contact-sine", "always-arkode"])
 def test_backlash_terms_match_quadrature_of_the_run(tmp_path, damping):
     # examples/backlash_ks.params rattles: a transmission error 1.5 um
     # cos(zp theta2) against a 10 um clearance; the mesh damped in contact
@@ -247,6 +247,13 @@ def test_backlash_terms_match_quadrature_of_the_run(tmp_path, damping):
     extra = ["--dt", str(h), "--output-dt", str(h), "--t-end", "0.01"]
     if damping.startswith("relative"):
         extra += ["--set", "mesh_damping=relative"]
+    if damping.endswith("arkode"):
+        # ARKode's stages, its steps those of the rows (each a stop); with
+        # the damping throughout the integrand has no jump (contact-only
+        # damping: see the closing note of issue 18, 1.3e-8 at rtol 1e-8)
+        if not have_arkode():
+            pytest.skip("gearc without SUNDIALS")
+        extra += ["--solver", "arkode"]
     if "contact" in damping:
         extra += ["--set", "backlash_damping=contact"]
     sine, run_params = None, params
@@ -410,3 +417,53 @@ def test_profile_terms_match_quadrature_of_the_run(tmp_path, case, solver):
         assert resid < 1e-12
         subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + coarse, check=True)
         assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()
+
+
+def have_arkode():
+    p = subprocess.run([GEARC, "--help"], capture_output=True, text=True)
+    return "arkode" in p.stdout + p.stderr and subprocess.run(
+        [GEARC, "--batch", os.path.join(ROOT, "examples", "table1.params"), "--solver",
+         "arkode", "--t-end", "1e-3", "--output-dt", "1e-3"], capture_output=True).returncode == 0
+
+
+def test_arkode_terms_in_one_pass(tmp_path):
+    # --solver arkode: the terms at ARKode's own stages of each accepted
+    # step, with the method's weights (src/offline/gear_arkode_energy.c):
+    # (1) rows every 1e-6 s (each an ARKode stop, so its steps are those
+    # rows' intervals) against Boole on the rows, its own error asserted
+    # first; (2) at the default rows (1e-4 s; ARKode's own long steps) and
+    # --rtol 1e-12, where its trajectory is the exact solution's to 1e-12,
+    # against the exact solver's closed form (shown above to be 5e-13 from
+    # Boole on its rows); at the default rtol 1e-8 the terms move with the
+    # run's own error (d_qmb 7.8e-9 from the exact solution; 2.2e-10 at
+    # 1e-10), as its states do; (3) the CSV bit for bit that of the run
+    # without --summary (the driver takes one step an Evolve call then)
+    if not have_arkode():
+        pytest.skip("gearc without SUNDIALS")
+    params = os.path.join(ROOT, "examples", "table1.params")
+    h = 1e-6
+    fine = ["--solver", "arkode", "--dt", str(h), "--output-dt", str(h), "--t-end", "0.02"]
+    terms, x = run_summary(params, fine, tmp_path)
+    assert "arkode, " in open(tmp_path / "stderr.txt").read()
+    check(terms, table1_reference(params, x, h), "arkode, rows at 1e-6 s")
+    tight, _ = run_summary(params, ["--solver", "arkode", "--rtol", "1e-12"], tmp_path)
+    exact, _ = run_summary(params, ["--solver", "exact"], tmp_path)
+    exact = {k: v for k, v in exact.items() if v != 0.0}  # Tout = 0
+    check(tight, exact, "arkode --rtol 1e-12, default rows, against exact")
+    terms_d, _ = run_summary(params, ["--solver", "arkode"], tmp_path)
+    for k in exact:
+        print("arkode, default rtol, against exact", k, "%.3g" % rel(terms_d[k], exact[k]))
+    subprocess.run([GEARC, "--batch", params, "--solver", "arkode", "-o",
+                    str(tmp_path / "plain.csv")], check=True)
+    assert (tmp_path / "plain.csv").read_bytes() == (tmp_path / "steps.csv").read_bytes()
+
+
+@pytest.mark.parametrize("solver", ["arkode-implicit", "arkode-rk4"])
+def test_other_arkode_solvers_keep_the_second_pass(tmp_path, solver):
+    if not have_arkode():
+        pytest.skip("gearc without SUNDIALS")
+    params = os.path.join(ROOT, "examples", "table1.params")
+    p = subprocess.run([GEARC, "--batch", params, "--solver", solver, "--summary", "--t-end",
+                        "0.005", "-o", str(tmp_path / "o.csv")],
+                       capture_output=True, text=True, check=True)
+    assert "a second pass" in p.stderr, p.stderr

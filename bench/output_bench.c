@@ -269,6 +269,51 @@ static void bench_profiles(char *gearc, const char *params, const char *tmp,
     unlink(prof);
 }
 
+/* --summary on the rattling backlash case (BACKLASH, or backlash_ks.params
+ * next to PARAMS), contact damping: rk4 (the event steps) and arkode. */
+static void bench_backlash(char *gearc, const char *params, const char *given,
+                           char *out, int runs)
+{
+    double a, b;
+    {
+        char backlash[4096];
+        const char *slash = strrchr(params, '/');
+        if (given != NULL) {
+            snprintf(backlash, sizeof backlash, "%s", given);
+        } else {
+            snprintf(backlash, sizeof backlash, "%.*sbacklash_ks.params",
+                     slash != NULL ? (int)(slash - params) + 1 : 0, params);
+        }
+        if (access(backlash, R_OK) == 0) {
+            char *sum[] = {gearc,     "--batch", backlash,
+                           "--t-end", "0.2",     "--output-dt",
+                           "1e-4",    "--set",   "backlash_damping=contact",
+                           "-o",      out,       "--summary",
+                           NULL};
+            char *plain[] = {gearc,     "--batch", backlash,
+                             "--t-end", "0.2",     "--output-dt",
+                             "1e-4",    "--set",   "backlash_damping=contact",
+                             "-o",      out,       NULL};
+            if (side_by_side(sum, plain, runs, &a, &b) == 0) {
+                printf("0.2 s of %s (contact damping) with --summary / "
+                       "without: %.1f ms / %.1f ms = %.2f (target <= 1.15)\n",
+                       backlash, 1e3 * a, 1e3 * b, a / b);
+            }
+            {
+                char *plain_a[] = {
+                    gearc,      "--batch", backlash,
+                    "--t-end",  "0.2",     "--output-dt",
+                    "1e-4",     "--set",   "backlash_damping=contact",
+                    "--solver", "arkode",  "-o",
+                    out,        NULL};
+                with_summary("--solver arkode, 0.2 s of the backlash case "
+                             "(contact damping)",
+                             plain_a, runs);
+            }
+        }
+    }
+}
+
 int main(int argc, char **argv)
 {
     const int runs = argc > 3 ? atoi(argv[3]) : 21;
@@ -335,43 +380,8 @@ int main(int argc, char **argv)
                      runs > 7 ? 7 : runs);
     }
     bench_profiles(gearc, params, tmp, out, runs > 7 ? 7 : runs);
-    {
-        char backlash[4096];
-        const char *slash = strrchr(params, '/');
-        if (argc > 4) {
-            snprintf(backlash, sizeof backlash, "%s", argv[4]);
-        } else {
-            snprintf(backlash, sizeof backlash, "%.*sbacklash_ks.params",
-                     slash != NULL ? (int)(slash - params) + 1 : 0, params);
-        }
-        if (access(backlash, R_OK) == 0) {
-            char *sum[] = {gearc,     "--batch", backlash,
-                           "--t-end", "0.2",     "--output-dt",
-                           "1e-4",    "--set",   "backlash_damping=contact",
-                           "-o",      out,       "--summary",
-                           NULL};
-            char *plain[] = {gearc,     "--batch", backlash,
-                             "--t-end", "0.2",     "--output-dt",
-                             "1e-4",    "--set",   "backlash_damping=contact",
-                             "-o",      out,       NULL};
-            if (side_by_side(sum, plain, runs > 7 ? 7 : runs, &a, &b) == 0) {
-                printf("0.2 s of %s (contact damping) with --summary / "
-                       "without: %.1f ms / %.1f ms = %.2f (target <= 1.15)\n",
-                       backlash, 1e3 * a, 1e3 * b, a / b);
-            }
-            {
-                char *plain_a[] = {
-                    gearc,      "--batch", backlash,
-                    "--t-end",  "0.2",     "--output-dt",
-                    "1e-4",     "--set",   "backlash_damping=contact",
-                    "--solver", "arkode",  "-o",
-                    out,        NULL};
-                with_summary("--solver arkode, 0.2 s of the backlash case "
-                             "(contact damping)",
-                             plain_a, runs > 5 ? 5 : runs);
-            }
-        }
-    }
+    bench_backlash(gearc, params, argc > 4 ? argv[4] : NULL, out,
+                   runs > 7 ? 7 : runs);
     unlink(out);
     rmdir(tmp);
     return 0;

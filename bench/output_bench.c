@@ -300,12 +300,20 @@ static void bench_backlash(char *gearc, const char *params, const char *given,
                        backlash, 1e3 * a, 1e3 * b, a / b);
             }
             {
-                char *plain_a[] = {
-                    gearc,      "--batch", backlash,
-                    "--t-end",  "0.2",     "--output-dt",
-                    "1e-4",     "--set",   "backlash_damping=contact",
-                    "--solver", "arkode",  "-o",
-                    out,        NULL};
+                /* at the file's rows (1e-6 s): at 1e-4 s ARKode fails
+                 * (ARK_ERR_FAILURE at 0.089 s, with or without --summary) */
+                char *plain_a[] = {gearc,
+                                   "--batch",
+                                   backlash,
+                                   "--t-end",
+                                   "0.2",
+                                   "--set",
+                                   "backlash_damping=contact",
+                                   "--solver",
+                                   "arkode",
+                                   "-o",
+                                   out,
+                                   NULL};
                 with_summary("--solver arkode, 0.2 s of the backlash case "
                              "(contact damping)",
                              plain_a, runs);

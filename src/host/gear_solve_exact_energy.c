@@ -255,7 +255,7 @@ int gear_ex_solve3(const double *m, const double rhs[3], double x[3])
 
 int gear_ex_init(const gear_run *r, exact_energy *e)
 {
-    static long double M[NK * NK], LU[NK * NK];
+    long double M[NK * NK], LU[NK * NK]; /* 15 KB: host stack */
     long double Ah[NZ][NZ];
     double b[NZ], sigma, s[3][3], rhs[3];
     int piv[NK], i, j, k;
@@ -332,26 +332,18 @@ double gear_ex_quad_form(const exact_energy *e, int i, const double w[NZ])
     return 2.0 * s;
 }
 
-/* The terms of the last run set up (gear_exact_energy_ready computes them
- * once for the run that gear_solve_exact_energy then takes). */
-static exact_energy cache;
-static const gear_run *cache_of;
-
 int gear_exact_energy_ready(const gear_run *r)
 {
-    cache_of = NULL;
-    if (gear_ex_init(r, &cache) != 0 || (!gear_fast_energy_points(&r->model) &&
-                                         !gear_ex_profile_ready(r, &cache))) {
-        return 0;
-    }
-    cache_of = r;
-    return 1;
+    exact_energy e; /* no state kept: runs in threads (tools/python) */
+    return gear_ex_init(r, &e) == 0 &&
+           (gear_fast_energy_points(&r->model) || gear_ex_profile_ready(r, &e));
 }
 
 /* The run's rows on their way to the caller's sink: the terms from 0 to
  * the row, from the first row's state and its own. */
 typedef struct exact_rows {
     const gear_run *r;
+    const exact_energy *e;
     gear_row_sink sink;
     void *ctx;
     double v0[3], th1_0, th4_0, d_0;
@@ -361,7 +353,7 @@ typedef struct exact_rows {
 static int exact_row(void *ctx, const gear_row *in)
 {
     exact_rows *c = ctx;
-    const exact_energy *e = &cache;
+    const exact_energy *e = c->e;
     const gear_params *p = c->r->model.p;
     gear_row row = *in;
     double w[NZ];
@@ -391,15 +383,17 @@ int gear_solve_exact_energy(const gear_run *r, gear_row_sink sink, void *ctx,
                             gear_stats *st, char *msg)
 {
     exact_rows c;
-    if (cache_of != r && !gear_exact_energy_ready(r)) {
+    exact_energy e;
+    if (gear_ex_init(r, &e) != 0) {
         return gear_solve_exact(r, sink, ctx, st, msg);
     }
     if (!gear_fast_energy_points(&r->model)) {
         /* time-varying torques: step by step (gear_solve_exact_profile.c) */
-        return gear_ex_solve_profiles(r, &cache, sink, ctx, st, msg);
+        return gear_ex_solve_profiles(r, &e, sink, ctx, st, msg);
     }
     memset(&c, 0, sizeof c);
     c.r = r;
+    c.e = &e;
     c.sink = sink;
     c.ctx = ctx;
     return gear_solve_exact(r, exact_row, &c, st, msg); /* the same run */

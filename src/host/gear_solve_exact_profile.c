@@ -273,7 +273,7 @@ int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
 
 int gear_ex_profile_ready(const gear_run *r, const exact_energy *e)
 {
-    static ex_model x;
+    ex_model x; /* 8 KB: host stack; no state kept (threads) */
     return gear_ex_model_init(&x, r, e) == 0;
 }
 
@@ -336,7 +336,7 @@ int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
                            gear_row_sink sink, void *ctx, gear_stats *st,
                            char *msg)
 {
-    static ex_model x; /* 2 KB of moments: not on the stack */
+    ex_model x; /* 8 KB: host stack; no state kept (threads) */
     gear_discrete ds;
     uint64_t per_row, k, i;
     double d0 = 0.0;

@@ -367,6 +367,49 @@ START_TEST(cli_arkode_failure_exit_1_no_file)
 }
 END_TEST
 
+/* --summary of arkode in one pass (issue 18): the energy terms at ARKode's
+ * own stages, found after each accepted step by their times; checked here
+ * so that every SUNDIALS the build takes (6.4 and make test-sundials7's
+ * 7.9) runs it: the stages are found (the summary says so, no second
+ * pass), the balance closes, the CSV is the run's without --summary, and
+ * the per-output step limit still holds (the driver takes one step an
+ * Evolve call then). */
+START_TEST(cli_arkode_summary_in_one_pass)
+{
+    static char with[1 << 20], plain[1 << 20];
+    char err[8192], args[1024];
+    const char *res;
+    double resid = 1.0;
+    snprintf(args, sizeof args,
+             "--batch %s/seed.params --solver arkode --summary",
+             GEAR_TEST_DATA);
+    ck_assert_int_eq(gearc(args, with, sizeof with, err, sizeof err), 0);
+    ck_assert_msg(strstr(err, "(arkode, ") != NULL &&
+                      strstr(err, "integrated alongside the run through "
+                                  "ARKode's own steps") != NULL &&
+                      strstr(err, "second pass") == NULL,
+                  "%s", err);
+    res = strstr(err, " of the input work");
+    ck_assert_ptr_nonnull(res);
+    while (res > err && res[-1] != '=') {
+        --res;
+    }
+    resid = atof(res);
+    ck_assert_msg(fabs(resid) < 1e-10, "residual %g: %s", resid, err);
+    snprintf(args, sizeof args, "--batch %s/seed.params --solver arkode",
+             GEAR_TEST_DATA);
+    ck_assert_int_eq(gearc(args, plain, sizeof plain, err, sizeof err), 0);
+    ck_assert_str_eq(with, plain);
+    snprintf(args, sizeof args,
+             "--batch %s/seed.params --solver arkode --set kmb=1e24 "
+             "--summary",
+             GEAR_TEST_DATA);
+    ck_assert_int_eq(gearc(args, plain, sizeof plain, err, sizeof err), 1);
+    ck_assert_msg(strstr(err, "ARK_TOO_MUCH_WORK (flag -1) at t = ") != NULL,
+                  "%s", err);
+}
+END_TEST
+
 static Suite *offline_suite(void)
 {
     Suite *s = suite_create("offline");
@@ -385,6 +428,7 @@ static Suite *offline_suite(void)
     tcase_set_timeout(cli, 300);
     tcase_add_test(cli, cli_solvers_and_summary);
     tcase_add_test(cli, cli_arkode_failure_exit_1_no_file);
+    tcase_add_test(cli, cli_arkode_summary_in_one_pass);
     suite_add_tcase(s, cli);
     return s;
 }

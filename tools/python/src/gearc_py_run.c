@@ -80,12 +80,29 @@ static PyObject *summary_dict(const gear_run *r, const gear_stats *st,
     return d;
 }
 
+/* The rows into the arrays, the last one kept (its q: the energy terms
+ * integrated alongside the run, as the CLI's --summary). */
+typedef struct rows_last {
+    arrays *arr;
+    gear_row last;
+} rows_last;
+
+static int row_keep_last(void *ctx, const gear_row *row)
+{
+    rows_last *c = (rows_last *)ctx;
+    c->last = *row;
+    return gpy_arrays_row(c->arr, row);
+}
+
 /* run(path, text, sets, energy, state) -> (arrays, summary); state: None
- * (the case's initial state) or a tuple of Model.get_state(). */
+ * (the case's initial state) or a tuple of Model.get_state(). With energy,
+ * the terms ride along the run when the solver can carry them (one pass,
+ * gear_cli_summary_prepare), else a second RK4 pass. */
 PyObject *gpy_run(PyObject *self, PyObject *args)
 {
     PyObject *path, *text, *sets, *state = Py_None, *out = NULL, *arr_d, *sum_d;
-    int want_energy = 0, rc, stage = 0, energy_rc = 1;
+    int want_energy = 0, rc, stage = 0, energy_rc = 1, one_pass = 0;
+    rows_last rl;
     gear_state s0;
     gear_case c;
     gear_run r;
@@ -119,13 +136,25 @@ PyObject *gpy_run(PyObject *self, PyObject *args)
         goto done;
     }
     stage = 1;
+    memset(&rl, 0, sizeof rl);
+    rl.arr = &arr;
+    if (want_energy) {
+        solver = gear_cli_summary_prepare(&r, solver, &one_pass);
+    }
     ts = PyEval_SaveThread();
     t0 = gpy_now_s();
-    rc = solver(&r, gpy_arrays_row, &arr, &st, msg);
+    rc = solver(&r, row_keep_last, &rl, &st, msg);
     wall = gpy_now_s() - t0;
 #ifdef GEARC_HAVE_ANALYSIS
     if (rc == 0 && want_energy) {
-        energy_rc = gear_energy_balance(&r, &e);
+        if (one_pass && isfinite(rl.last.q[0])) {
+            gear_energy_from_run(&r, &rl.last, st.steps, &e);
+            e.one_pass = one_pass;
+            energy_rc = 0;
+        } else {
+            one_pass = 0;
+            energy_rc = gear_energy_balance(&r, &e);
+        }
     }
 #endif
     PyEval_RestoreThread(ts);
@@ -138,7 +167,11 @@ PyObject *gpy_run(PyObject *self, PyObject *args)
     if (sum_d != NULL && want_energy) {
 #ifdef GEARC_HAVE_ANALYSIS
         if (energy_rc == 0) {
-            gpy_dict_set(sum_d, "energy", energy_dict(&e));
+            PyObject *ed = energy_dict(&e);
+            if (ed != NULL) {
+                gpy_dict_set(ed, "one_pass", PyBool_FromLong(one_pass != 0));
+            }
+            gpy_dict_set(sum_d, "energy", ed);
         } else {
             gpy_dict_str(sum_d, "energy", "the RK4 solution went non-finite");
         }

@@ -12,11 +12,18 @@ set -euo pipefail
 py=$1 build=$2 pkg=$3 tests=$4
 lock="$(dirname "$py")/.gearc-python.lock"
 snapshot="$build/python-test"
-flock "$lock" "$py" -m pip install -q --disable-pip-version-check --no-build-isolation \
+# the install and the snapshot under one hold of the lock: between two
+# holds another checkout could install its build, and this one's tests
+# would then run that (seen: a key only this checkout's build has, missing)
+exec 9>"$lock"
+flock 9
+"$py" -m pip install -q --disable-pip-version-check --no-build-isolation \
   --no-deps --force-reinstall -C build-dir="$build/python-build" "$pkg"
 rm -rf "$snapshot"
 mkdir -p "$snapshot"
-flock "$lock" "$py" -c 'import os, shutil, sys, gearc
+"$py" -c 'import os, shutil, sys, gearc
 shutil.copytree(os.path.dirname(gearc.__file__), os.path.join(sys.argv[1], "gearc"))' "$snapshot"
+flock -u 9
+exec 9>&-
 cd "$build"
 PYTHONPATH="$snapshot${PYTHONPATH:+:$PYTHONPATH}" exec "$py" -m pytest -q -p no:cacheprovider "$tests"

@@ -119,6 +119,22 @@ def test_energy_balance_in_the_summary(table1):
     e = gearc.run(table1, energy=True).summary["energy"]
     assert abs(e["residual"]) <= 1e-10 * e["input_work"]
     assert abs(e["work_Tin"] - 467.784481747) < 1e-6
+    # integrated alongside the run (issue 18), as the CLI's --summary
+    assert e["one_pass"] is True
+
+
+def test_energy_one_pass_gives_the_cli_summary_terms(table1, tmp_path):
+    # the module's terms are the CLI's --summary (the same one-pass code),
+    # for rk4 and the exact solver, to the last digit of its print
+    import re
+    from conftest import cli
+    for solver in ("rk4", "exact"):
+        e = gearc.run(table1, energy=True, solver=solver).summary["energy"]
+        _, _, err = cli("--batch", example("table1.params"), "--solver", solver, "--summary",
+                        "-o", str(tmp_path / "o.csv"))
+        m = re.search(r"mesh qmb ([-+0-9.e]+) J", err)
+        assert e["one_pass"] is True
+        assert e["dissipated_qmb"] == float(m.group(1)), (solver, e, err)
 
 
 def test_modes_of_table1(table1):

@@ -73,7 +73,7 @@ test-sundials7:
 	if [ $$rc = 77 ]; then echo "test-sundials7: skipped (no SUNDIALS 7 wheel for this machine)"; exit 0; fi; \
 	[ $$rc = 0 ] || exit $$rc; \
 	cmake -S . -B $(BUILD_S7) -DCMAKE_BUILD_TYPE=Release -DGEARC_TESTS=ON -DGEARC_WITH_SUNDIALS=ON \
-	  -DGEARC_WITH_HIL=OFF -DGEARC_WITH_ANALYSIS=OFF -DSUNDIALS_DIR="$$dir" $(CMAKE_ARGS) \
+	  -DGEARC_WITH_HIL=OFF -DGEARC_WITH_ANALYSIS=ON -DSUNDIALS_DIR="$$dir" $(CMAKE_ARGS) \
 	  | grep -E "ARKode solvers: SUNDIALS 7\." || { echo "test-sundials7: configure did not pick SUNDIALS 7"; exit 1; }
 	cmake --build $(BUILD_S7) -j $(JOBS) --target gearc test_offline test_mesh
 	ctest --test-dir $(BUILD_S7) --output-on-failure -j $(JOBS) -R '^(test_offline|test_mesh)$$'

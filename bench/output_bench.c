@@ -16,7 +16,9 @@
  *      contact: the nonlinear mesh and its event steps); and --solver
  *      exact (its terms in closed form), 1 s to a file and the whole
  *      process of the 0.05 s case; and 1 s of PARAMS with Tin_profile a
- *      ramp and a sine (the propagator with time-varying torques).
+ *      ramp and a sine (the propagator with time-varying torques; and
+ *      --solver exact, its terms in closed form step by step); --solver
+ *      arkode, 1 s of PARAMS (the terms at ARKode's own stages).
  * Usage: output_bench GEARC PARAMS [RUNS [BACKLASH]]
  */
 #define _POSIX_C_SOURCE 200809L
@@ -254,8 +256,70 @@ static void bench_profiles(char *gearc, const char *params, const char *tmp,
         snprintf(what, sizeof what, "1 s to a file, Tin_profile = %s (%s)",
                  tins[i][1], tins[i][0]);
         with_summary(what, plain, runs);
+        {
+            /* the exact solver: its terms in closed form step by step */
+            char *plain_x[] = {gearc,     "--batch", prof, "--solver", "exact",
+                               "--t-end", "1",       "-o", out,        NULL};
+            snprintf(what, sizeof what,
+                     "--solver exact, 1 s to a file, Tin_profile = %s (%s)",
+                     tins[i][1], tins[i][0]);
+            with_summary(what, plain_x, runs);
+        }
     }
     unlink(prof);
+}
+
+/* --summary on the rattling backlash case (BACKLASH, or backlash_ks.params
+ * next to PARAMS), contact damping: rk4 (the event steps) and arkode. */
+static void bench_backlash(char *gearc, const char *params, const char *given,
+                           char *out, int runs)
+{
+    double a, b;
+    {
+        char backlash[4096];
+        const char *slash = strrchr(params, '/');
+        if (given != NULL) {
+            snprintf(backlash, sizeof backlash, "%s", given);
+        } else {
+            snprintf(backlash, sizeof backlash, "%.*sbacklash_ks.params",
+                     slash != NULL ? (int)(slash - params) + 1 : 0, params);
+        }
+        if (access(backlash, R_OK) == 0) {
+            char *sum[] = {gearc,     "--batch", backlash,
+                           "--t-end", "0.2",     "--output-dt",
+                           "1e-4",    "--set",   "backlash_damping=contact",
+                           "-o",      out,       "--summary",
+                           NULL};
+            char *plain[] = {gearc,     "--batch", backlash,
+                             "--t-end", "0.2",     "--output-dt",
+                             "1e-4",    "--set",   "backlash_damping=contact",
+                             "-o",      out,       NULL};
+            if (side_by_side(sum, plain, runs, &a, &b) == 0) {
+                printf("0.2 s of %s (contact damping) with --summary / "
+                       "without: %.1f ms / %.1f ms = %.2f (target <= 1.15)\n",
+                       backlash, 1e3 * a, 1e3 * b, a / b);
+            }
+            {
+                /* at the file's rows (1e-6 s): at 1e-4 s ARKode fails
+                 * (ARK_ERR_FAILURE at 0.089 s, with or without --summary) */
+                char *plain_a[] = {gearc,
+                                   "--batch",
+                                   backlash,
+                                   "--t-end",
+                                   "0.2",
+                                   "--set",
+                                   "backlash_damping=contact",
+                                   "--solver",
+                                   "arkode",
+                                   "-o",
+                                   out,
+                                   NULL};
+                with_summary("--solver arkode, 0.2 s of the backlash case "
+                             "(contact damping)",
+                             plain_a, runs);
+            }
+        }
+    }
 }
 
 int main(int argc, char **argv)
@@ -315,33 +379,17 @@ int main(int argc, char **argv)
         with_summary("--solver exact, whole process (501 rows)", plain05,
                      runs * 3);
     }
-    bench_profiles(gearc, params, tmp, out, runs > 7 ? 7 : runs);
     {
-        char backlash[4096];
-        const char *slash = strrchr(params, '/');
-        if (argc > 4) {
-            snprintf(backlash, sizeof backlash, "%s", argv[4]);
-        } else {
-            snprintf(backlash, sizeof backlash, "%.*sbacklash_ks.params",
-                     slash != NULL ? (int)(slash - params) + 1 : 0, params);
-        }
-        if (access(backlash, R_OK) == 0) {
-            char *sum[] = {gearc,     "--batch", backlash,
-                           "--t-end", "0.2",     "--output-dt",
-                           "1e-4",    "--set",   "backlash_damping=contact",
-                           "-o",      out,       "--summary",
-                           NULL};
-            char *plain[] = {gearc,     "--batch", backlash,
-                             "--t-end", "0.2",     "--output-dt",
-                             "1e-4",    "--set",   "backlash_damping=contact",
-                             "-o",      out,       NULL};
-            if (side_by_side(sum, plain, runs > 7 ? 7 : runs, &a, &b) == 0) {
-                printf("0.2 s of %s (contact damping) with --summary / "
-                       "without: %.1f ms / %.1f ms = %.2f (target <= 1.15)\n",
-                       backlash, 1e3 * a, 1e3 * b, a / b);
-            }
-        }
+        /* ARKode (no line when not built in: the runs fail): the terms at
+         * its own stages */
+        char *plain_a[] = {gearc,     "--batch", params, "--solver", "arkode",
+                           "--t-end", "1",       "-o",   out,        NULL};
+        with_summary("--solver arkode, 1 s to a file", plain_a,
+                     runs > 7 ? 7 : runs);
     }
+    bench_profiles(gearc, params, tmp, out, runs > 7 ? 7 : runs);
+    bench_backlash(gearc, params, argc > 4 ? argv[4] : NULL, out,
+                   runs > 7 ? 7 : runs);
     unlink(out);
     rmdir(tmp);
     return 0;

@@ -9,6 +9,7 @@ set(GEAR_CORE_SOURCES
   src/core/gear_linear.c
   src/core/gear_mesh.c
   src/core/gear_mesh_setup.c
+  src/core/gear_modal.c
   src/core/gear_model.c
   src/core/gear_params.c
   src/core/gear_profile.c

@@ -66,9 +66,27 @@ extern "C" {
 
 /* Table format: version and the build's real type, in one word, so that a
  * table made for the other build (float vs double) is refused. */
-#define GEAR_TICK_TABLE_VERSION 1u
+#define GEAR_TICK_TABLE_VERSION 2u
 #define GEAR_TICK_MAGIC                                                        \
     (0x47540000u | (GEAR_TICK_TABLE_VERSION << 8) | (uint32_t)sizeof(gear_real))
+
+/* The EXACT tick's vibration block in modal coordinates: z = V m, with
+ * m = W z (W = V^-1) in three decoupled pairs, each stepped by its own 2 x 2
+ * block of F - I (12 multiply-adds instead of the 36 of the 6 x 6 block).
+ * z in the order s1, d, s2, v1, vd, v2; m is kept in the state's z slots
+ * and turned back into z by gear_tick_read and gear_tick_get_state. on = 0
+ * (no well-conditioned real block-diagonal form: e.g. a defective
+ * eigenvalue shared by two planes) keeps the full 6 x 6 step. (ro) */
+typedef struct gear_tick_modal {
+    uint32_t on;                   /* 1: the tick steps m */
+    gear_real B[3][4];             /* pair b: [B0 B1; B2 B3] (F - I) */
+    gear_real G[GEAR_NU][GEAR_NZ]; /* input c (Tin, Tout, 1) on m */
+    gear_real ks[GEAR_NZ];         /* k.(s1, d, s2) = ks.m */
+    gear_real kv[GEAR_NZ];         /* k.(v1, vd, v2) = kv.m */
+    gear_real hkv[GEAR_NZ];        /* -h kv: the rates' gains on th1 */
+    gear_real V[GEAR_NZ][GEAR_NZ]; /* z = V m */
+    gear_real W[GEAR_NZ][GEAR_NZ]; /* m = W z */
+} gear_tick_modal;
 
 /* The EXACT stepper's coefficients for one tick: const, made once. Read by
  * the tick; (ro) for the caller. */
@@ -80,10 +98,11 @@ typedef struct gear_tick_table {
     gear_real torque_max; /* |Tin|, |Tout| accepted, N m */
     gear_discrete_coef c; /* the step: gear_discrete.h's coefficients */
     /* outputs: body angles/rates from the relative state, mesh force */
-    gear_real rho;    /* rp / rg */
-    gear_real inv_rg; /* 1 / rg, 1/m */
-    gear_real kmb;    /* mesh stiffness, N/m */
-    gear_real qmb;    /* mesh damping, N s/m */
+    gear_real rho;      /* rp / rg */
+    gear_real inv_rg;   /* 1 / rg, 1/m */
+    gear_real kmb;      /* mesh stiffness, N/m */
+    gear_real qmb;      /* mesh damping, N s/m */
+    gear_tick_modal mo; /* the tick's modal form (c: the full step) */
 } gear_tick_table;
 
 struct gear_tick;
@@ -114,8 +133,10 @@ typedef struct gear_tick_state {
 
 /* One tick runtime. All fields (ro): use the calls below. */
 typedef struct gear_tick {
-    gear_tick_state s;          /* the state (gear.h's relative coordinates) */
-    gear_real u[GEAR_NX];       /* EXACT: input rows of the torques in force */
+    gear_tick_state s;    /* the state (gear.h's relative coordinates; with a
+                             modal table the z slots hold m: gear_tick_modal) */
+    gear_real u[GEAR_NX]; /* EXACT: the torques in force (u[0], u[1])
+                             and their rigid-body rows (u[6], u[7]) */
     const gear_tick_table *tab; /* EXACT, else NULL */
     gear_tick_rk4 *rk;          /* RK4, else NULL */
     uint64_t n;                 /* ticks taken: t = n T */
@@ -141,11 +162,12 @@ uint32_t gear_tick_fingerprint(const gear_params *p, uint32_t tick_us);
 
 /* Compute a table on the target (or host) for a tick of tick_s seconds:
  * the vibration block's exponential (9 x 9, in double; the rigid-body rows
- * in closed form). Cost on a Cortex-M4F: see the README's firmware table.
- * Written in place: on error tab is left refused by gear_tick_init_table.
- * GEAR_OK; GEAR_ERR_NULL; the errors of gear_params_validate; GEAR_ERR_STEP
- * (tick not > 0); GEAR_ERR_OVERFLOW (a coefficient overflows gear_real:
- * e.g. Im = 1e-40 in float). */
+ * in closed form) and its modal form (gear_tick_modal: Hessenberg QR of
+ * F - I, the invariant planes, in double). Cost on a Cortex-M4F: see the
+ * README's firmware table. Written in place: on error tab is left refused by
+ * gear_tick_init_table. GEAR_OK; GEAR_ERR_NULL; the errors of
+ * gear_params_validate; GEAR_ERR_STEP (tick not > 0); GEAR_ERR_OVERFLOW (a
+ * coefficient overflows gear_real: e.g. Im = 1e-40 in float). */
 int gear_tick_table_compute(gear_tick_table *tab, const gear_params *p,
                             double tick_s);
 
@@ -190,8 +212,10 @@ int gear_tick_set_state(gear_tick *self, const gear_state *s);
 
 /* The torques for the following ticks, N m. GEAR_ERR_NONFINITE (NaN or
  * inf) or GEAR_ERR_RANGE (|T| above the table's torque_max): refused, the
- * torques in force stay (also for the first command after init). Cost: the
- * input rows, ~20 multiply-adds (EXACT). */
+ * torques in force stay (also for the first command after init). EXACT:
+ * the torques are kept and the tick takes their terms (with a modal table,
+ * Tin is one addition per pair and Tout one multiply-add per row), so that
+ * a new torque every tick costs set_inputs alone: three multiplies. */
 int gear_tick_set_inputs(gear_tick *self, gear_real tin_Nm, gear_real tout_Nm);
 
 /* One tick with the torques in force. GEAR_OK, or GEAR_ERR_DIVERGED when the
@@ -199,7 +223,8 @@ int gear_tick_set_inputs(gear_tick *self, gear_real tin_Nm, gear_real tout_Nm);
  * then left as it was and the counter not advanced. */
 int gear_tick_step(gear_tick *self);
 
-/* The outputs of the current state. */
+/* The outputs of the current state (with a modal table: z = V m first, a
+ * 6 x 6 product). */
 void gear_tick_read(const gear_tick *self, gear_tick_out *out);
 
 #ifdef __cplusplus

@@ -203,6 +203,17 @@ double gear_discrete_spectral_radius(const gear_discrete_matrices *self)
     return gear_spectral_radius(Fz, GEAR_NZ);
 }
 
+void gear_discrete_k(const gear_params *p, double k[3])
+{
+    const double rho = p->rp / p->rg;
+    const double J = p->Im + p->Ip + (p->Ig + p->IL) * rho * rho;
+    /* J th1 = Th + (Ip + rho^2 (Ig + IL)) s1 + rho (Ig + IL)/rg d + rho IL s2,
+     * and the same for w1 with the rates (Th' = L, L' = Tin - rho Tout). */
+    k[0] = (p->Ip + rho * rho * (p->Ig + p->IL)) / J;
+    k[1] = rho * (p->Ig + p->IL) / (p->rg * J);
+    k[2] = rho * p->IL / J;
+}
+
 /* Everything of the coefficients but the vibration block's rows (C and Gu
  * on rows Q_S1 .. Q_V2), from p and the step h. */
 static void coef_common(gear_discrete_coef *self, const gear_params *p,
@@ -214,11 +225,7 @@ static void coef_common(gear_discrete_coef *self, const gear_params *p,
     gear_zero_bytes(self, sizeof *self);
     rho = p->rp / p->rg;
     J = p->Im + p->Ip + (p->Ig + p->IL) * rho * rho;
-    /* J th1 = Th + (Ip + rho^2 (Ig + IL)) s1 + rho (Ig + IL)/rg d + rho IL s2,
-     * and the same for w1 with the rates (Th' = L, L' = Tin - rho Tout). */
-    k[0] = (p->Ip + rho * rho * (p->Ig + p->IL)) / J;
-    k[1] = rho * (p->Ig + p->IL) / (p->rg * J);
-    k[2] = rho * p->IL / J;
+    gear_discrete_k(p, k);
     for (j = 0; j < GEAR_NZ; ++j) {
         /* th1 += h w1 - h k.v + k.ds: the rates' gains on row th1 */
         self->C[j][Q_TH1] = (gear_real)(j >= 3 ? -h * k[j - 3] : 0.0);

@@ -16,6 +16,15 @@
 void gear_expm_minus_identity(double *M, int n, int nr, double *T, double *U,
                               double *d);
 
+/* Parlett-Reinsch balancing with exact powers of two, M <- D^-1 M D
+ * (d: D's diagonal), for an n x n M whose rows from nr on are zero (nr x n
+ * stored). */
+void gear_balance(double *M, double *d, int n, int nr);
+
+/* The momentum identities' gains (gear_discrete.h): w1 = L/J + k.(v1, vd,
+ * v2), th1 = Th/J + k.(s1, d, s2). */
+void gear_discrete_k(const gear_params *p, double k[3]);
+
 /* 1 when every s v[i] is finite. */
 int gear_all_finite(const double *v, int n, double s);
 

@@ -50,6 +50,36 @@ enum {
                       C[5][GEAR_Q_TH1] * z5))
 #endif
 
+/* The rigid-body rows' end of a step (shared by the full and the modal
+ * step): theta1 += h w1 + inc_th (h w1 exactly, with the compensation
+ * terms), w1 += inc_w, with the compensated sums of gear_rk4. w1 is the
+ * rate at the step's start. Returns gear_add_angle_near's far flag. */
+GEAR_INLINE int gear_exact_rigid(gear_state *s, const gear_discrete_coef *c,
+                                 gear_real w1, gear_real inc_th,
+                                 gear_real inc_w)
+{
+    gear_real p, e;
+    int far;
+#if GEAR_REAL_IS_FLOAT
+    /* h w1 exactly (Dekker), with the compensation terms of h and w1: in
+     * float its rounding would otherwise dominate the angle's error. */
+    gear_two_prod_split(c->h_r, c->h_hi, c->h_tail, w1, &p, &e);
+#if GEAR_EXACT_FMA
+    e = GEAR_MAC(GEAR_MAC(e, c->h_r, s->w1_lo), c->h_lo, w1) + inc_th;
+#else
+    e = (e + (c->h_r * s->w1_lo + c->h_lo * w1)) + inc_th;
+#endif
+#else
+    /* the rounding of h w1 (1e-16 of the step's increment, as for the
+     * increment's other terms) needs no compensation, and h_lo = 0 */
+    p = c->h_r * w1;
+    e = c->h_r * s->w1_lo + inc_th;
+#endif
+    far = gear_add_angle_near(s, p, e);
+    gear_add_rate(s, inc_w);
+    return far;
+}
+
 /* Advance s by one step of c; u[r] holds the input terms of each state row
  * (rows of z: the G terms; th1: the torque part beyond h w1; w1: its
  * increment from the torques). The 6 x 6 product is written out row by row
@@ -77,8 +107,7 @@ GEAR_INLINE int gear_exact_advance_near(gear_state *s,
     const gear_real n0 = z0 + d0, n1 = z1 + d1, n2 = z2 + d2;
     const gear_real n3 = z3 + d3, n4 = z4 + d4, n5 = z5 + d5;
     const gear_real dth = GEAR_EXACT_ROW_TH1, dw = u[GEAR_Q_W1];
-    gear_real p, e, inc_th, inc_w;
-    int far;
+    gear_real inc_th, inc_w;
     x[GEAR_X_S1] = n0;
     x[GEAR_X_D] = n1;
     x[GEAR_X_S2] = n2;
@@ -103,27 +132,13 @@ GEAR_INLINE int gear_exact_advance_near(gear_state *s,
     inc_w = (c->k[0] * (n3 - z3) + c->k[1] * (n4 - z4)) +
             (c->k[2] * (n5 - z5) + dw);
 #endif
-    /* h w1 exactly (Dekker), with the compensation terms of h and w1: in
-     * float its rounding would otherwise dominate the angle's error. */
-    gear_two_prod_split(c->h_r, c->h_hi, c->h_tail, w1, &p, &e);
-#if GEAR_EXACT_FMA
-    e = GEAR_MAC(GEAR_MAC(e, c->h_r, s->w1_lo), c->h_lo, w1) + inc_th;
-#else
-    e = (e + (c->h_r * s->w1_lo + c->h_lo * w1)) + inc_th;
-#endif
 #else
     /* In double the same effect is 1e-9 of float's (1e-12 rad in a
-     * minute at 3000 rpm): k.dz, which saves the subtractions. The rounding
-     * of h w1 (1e-16 of the step's increment, as for the increment's other
-     * terms) needs no compensation, and h_lo = 0. */
+     * minute at 3000 rpm): k.dz, which saves the subtractions. */
     inc_th = (c->k[0] * d0 + c->k[1] * d1) + (c->k[2] * d2 + dth);
     inc_w = (c->k[0] * d3 + c->k[1] * d4) + (c->k[2] * d5 + dw);
-    p = c->h_r * w1;
-    e = c->h_r * s->w1_lo + inc_th;
 #endif
-    far = gear_add_angle_near(s, p, e);
-    gear_add_rate(s, inc_w);
-    return far;
+    return gear_exact_rigid(s, c, w1, inc_th, inc_w);
 }
 
 static inline void gear_exact_advance(gear_state *s,

@@ -38,7 +38,7 @@ static double norm1(const double *M, int n, int nr)
  * M with zero rows from nr on (stored nr x n; those rows and their columns
  * keep d = 1). Rows or columns without off-diagonal entries are left
  * alone. */
-static void balance(double *M, double *d, int n, int nr)
+void gear_balance(double *M, double *d, int n, int nr)
 {
     int i, j, sweep, done = 0;
     for (i = 0; i < n; ++i) {
@@ -95,7 +95,7 @@ void gear_expm_minus_identity(double *M, int n, int nr, double *T, double *U,
     int i, j, k, s = 0;
     gear_zero(T, m);
     gear_zero(U, m);
-    balance(M, d, n, nr);
+    gear_balance(M, d, n, nr);
     nrm = norm1(M, n, nr);
     while (nrm > 1.0 && s < 1000) {
         nrm *= 0.5;
@@ -112,9 +112,10 @@ void gear_expm_minus_identity(double *M, int n, int nr, double *T, double *U,
         T[i * n + i] += 1.0;
     }
     for (k = TAYLOR_DEGREE - 1; k >= 2; --k) {
+        const double inv_k = 1.0 / (double)k; /* (one division, not m) */
         gear_mat_mul_top(M, T, U, n, nr, 1);
         for (i = 0; i < m; ++i) {
-            T[i] = U[i] / (double)k;
+            T[i] = U[i] * inv_k;
         }
         for (i = 0; i < nr; ++i) {
             T[i * n + i] += 1.0;

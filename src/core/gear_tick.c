@@ -14,6 +14,35 @@
 #define R_TWO_PI GEAR_R(6.283185307179586)
 #endif
 
+/* The vibration block z in gear_x_index order (the slots of m too). */
+static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
+                                GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
+
+/* 1 when the tick keeps modal coordinates (gear_tick_modal). */
+static int is_modal(const gear_tick *self)
+{
+    return self->tab != NULL && self->tab->mo.on;
+}
+
+/* y = M v over the z slots of x (M: V or W of the modal form), into the
+ * z slots of out. */
+static void modal_map(const gear_real (*M)[GEAR_NZ], const gear_real *x,
+                      gear_real *out)
+{
+    gear_real v[GEAR_NZ];
+    int i, j;
+    for (j = 0; j < GEAR_NZ; ++j) {
+        v[j] = x[ZI[j]];
+    }
+    for (i = 0; i < GEAR_NZ; ++i) {
+        gear_real s = GEAR_R(0.0);
+        for (j = 0; j < GEAR_NZ; ++j) {
+            s += M[i][j] * v[j];
+        }
+        out[ZI[i]] = s;
+    }
+}
+
 /* 1 when |v| <= max (0 for NaN). */
 static int in_range(gear_real v, gear_real max)
 {
@@ -41,11 +70,16 @@ GEAR_NOINLINE static int set_inputs_other(gear_tick *self, gear_real tin_Nm,
 int gear_tick_set_inputs(gear_tick *self, gear_real tin_Nm, gear_real tout_Nm)
 {
     const gear_tick_table *const tab = self->tab;
-    /* EXACT with both torques within range (false for NaN and inf): the
-     * input rows, nothing else */
+    /* EXACT with both torques within range (false for NaN and inf) */
     if (tab != NULL && GEAR_FABS(tin_Nm) <= tab->torque_max &&
         GEAR_FABS(tout_Nm) <= tab->torque_max) {
-        gear_exact_held_rows(&tab->c, tin_Nm, tout_Nm, self->u);
+        /* the torques, and the rigid-body rows of tau = tin - rho tout (as
+         * gear_exact_held_rows): the tick takes the rest */
+        const gear_real tau = tin_Nm - tab->c.rho * tout_Nm;
+        self->u[0] = tin_Nm;
+        self->u[1] = tout_Nm;
+        self->u[GEAR_Q_TH1] = tab->c.th_q[0] * tau;
+        self->u[GEAR_Q_W1] = tab->c.w_q[0] * tau;
         return GEAR_OK;
     }
     return set_inputs_other(self, tin_Nm, tout_Nm);
@@ -79,6 +113,9 @@ int gear_tick_set_state(gear_tick *self, const gear_state *s)
         return GEAR_ERR_RANGE;
     }
     GEAR_COPY_CORE(&self->s, s);
+    if (is_modal(self)) {
+        modal_map(self->tab->mo.W, s->x, self->s.x); /* m = W z */
+    }
     if (self->rk != NULL) {
         self->rk->rk.s = *s; /* its quadratures */
     }
@@ -99,12 +136,22 @@ void gear_tick_get_state(const gear_tick *self, gear_state *out)
     }
     (void)i;
     GEAR_COPY_CORE(out, &self->s);
+    if (is_modal(self)) {
+        modal_map(self->tab->mo.V, self->s.x, out->x); /* z = V m */
+    }
 }
 
 void gear_tick_read(const gear_tick *self, gear_tick_out *out)
 {
+    gear_real z[GEAR_NX];
     const gear_real *x = self->s.x;
     gear_real rho, inv_rg;
+    if (is_modal(self)) {
+        z[GEAR_X_TH1] = x[GEAR_X_TH1];
+        z[GEAR_X_W1] = x[GEAR_X_W1];
+        modal_map(self->tab->mo.V, x, z); /* z = V m */
+        x = z;
+    }
     if (self->tab != NULL) {
         rho = self->tab->rho;
         inv_rg = self->tab->inv_rg;

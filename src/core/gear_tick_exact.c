@@ -57,23 +57,120 @@ GEAR_NOINLINE static int step_exact_far(gear_tick *self, gear_state *s, int far)
     return GEAR_OK;
 }
 
+/* One row of the modal step: dm = g2 + g1 tout + b0 ma + b1 mb (F - I on
+ * the pair; Tin, whose gain is (1, 0) on each pair, is added to the
+ * pair's first row). */
+#if GEAR_EXACT_FMA
+#define MODAL_ROW(g2, g1, tout, b0, b1, ma, mb)                                \
+    GEAR_MAC(GEAR_MAC(GEAR_MAC(g2, g1, tout), b0, ma), b1, mb)
+/* acc + a.v over six terms */
+#define MODAL_DOT(acc, a, v0, v1, v2, v3, v4, v5)                              \
+    GEAR_MAC(GEAR_MAC(GEAR_MAC(GEAR_MAC(GEAR_MAC(GEAR_MAC(acc, (a)[0], v0),    \
+                                                 (a)[1], v1),                  \
+                                        (a)[2], v2),                           \
+                               (a)[3], v3),                                    \
+                      (a)[4], v4),                                             \
+             (a)[5], v5)
+#else
+#define MODAL_ROW(g2, g1, tout, b0, b1, ma, mb)                                \
+    (((g2) + (g1) * (tout)) + ((b0) * (ma) + (b1) * (mb)))
+#define MODAL_DOT(acc, a, v0, v1, v2, v3, v4, v5)                              \
+    ((((a)[0] * (v0) + (a)[1] * (v1)) + ((a)[2] * (v2) + (a)[3] * (v3))) +     \
+     (((a)[4] * (v4) + (a)[5] * (v5)) + (acc)))
+#endif
+
+/* Advance s (its z slots holding the modal coordinates m) by one step of
+ * the table's modal form: the three pairs (4 multiply-adds each), then th1
+ * and w1 through the momentum identities in modal form, th1 = Th/J +
+ * ks.m, w1 = L/J + kv.m, as gear_exact_advance_near does with k.z. u:
+ * the torques in force and the rigid-body rows (gear_tick_set_inputs).
+ * Returns its far flag. */
+GEAR_INLINE int modal_advance_near(gear_state *s, const gear_tick_table *t,
+                                   const gear_real *u)
+{
+    const gear_tick_modal *const mo = &t->mo;
+    const gear_real(*const B)[4] = mo->B;
+    const gear_real *const g1 = mo->G[1], *const g2 = mo->G[2];
+    const gear_real tin = u[0], tout = u[1];
+    gear_real *x = s->x;
+    const gear_real w1 = x[GEAR_X_W1];
+    const gear_real m0 = x[GEAR_X_S1], m1 = x[GEAR_X_D], m2 = x[GEAR_X_S2];
+    const gear_real m3 = x[GEAR_X_V1], m4 = x[GEAR_X_VD], m5 = x[GEAR_X_V2];
+    const gear_real d0 =
+        MODAL_ROW(g2[0], g1[0], tout, B[0][0], B[0][1], m0, m1) + tin;
+    const gear_real d1 =
+        MODAL_ROW(g2[1], g1[1], tout, B[0][2], B[0][3], m0, m1);
+    const gear_real d2 =
+        MODAL_ROW(g2[2], g1[2], tout, B[1][0], B[1][1], m2, m3) + tin;
+    const gear_real d3 =
+        MODAL_ROW(g2[3], g1[3], tout, B[1][2], B[1][3], m2, m3);
+    const gear_real d4 =
+        MODAL_ROW(g2[4], g1[4], tout, B[2][0], B[2][1], m4, m5) + tin;
+    const gear_real d5 =
+        MODAL_ROW(g2[5], g1[5], tout, B[2][2], B[2][3], m4, m5);
+    const gear_real n0 = m0 + d0, n1 = m1 + d1, n2 = m2 + d2;
+    const gear_real n3 = m3 + d3, n4 = m4 + d4, n5 = m5 + d5;
+    const gear_real dth =
+        MODAL_DOT(u[GEAR_Q_TH1], mo->hkv, m0, m1, m2, m3, m4, m5);
+    gear_real inc_th, inc_w;
+    x[GEAR_X_S1] = n0;
+    x[GEAR_X_D] = n1;
+    x[GEAR_X_S2] = n2;
+    x[GEAR_X_V1] = n3;
+    x[GEAR_X_VD] = n4;
+    x[GEAR_X_V2] = n5;
+#if GEAR_REAL_IS_FLOAT
+    /* the changes as stored (n - m is exact), as in the full step */
+    inc_th = MODAL_DOT(dth, mo->ks, n0 - m0, n1 - m1, n2 - m2, n3 - m3, n4 - m4,
+                       n5 - m5);
+    inc_w = MODAL_DOT(u[GEAR_Q_W1], mo->kv, n0 - m0, n1 - m1, n2 - m2, n3 - m3,
+                      n4 - m4, n5 - m5);
+#else
+    inc_th = MODAL_DOT(dth, mo->ks, d0, d1, d2, d3, d4, d5);
+    inc_w = MODAL_DOT(u[GEAR_Q_W1], mo->kv, d0, d1, d2, d3, d4, d5);
+#endif
+    return gear_exact_rigid(s, &t->c, w1, inc_th, inc_w);
+}
+
+/* The end of a tick: s stored back when it is finite and theta1 within
+ * [0, 2 pi) after at most one revolution's wrap, else the rare path. */
+GEAR_INLINE int step_exact_end(gear_tick *self, const gear_state *s, int far)
+{
+    if (far || !gear_real_finite(s->x[GEAR_X_W1])) {
+        gear_state t; /* another object: s stays in registers */
+        GEAR_COPY_CORE(&t, s);
+        return step_exact_far(self, &t, far);
+    }
+    GEAR_COPY_CORE(&self->s, s);
+    ++self->n;
+    return GEAR_OK;
+}
+
+/* A table without a modal form: the full 6 x 6 step (gear_discrete's),
+ * its input rows from the torques in force (as gear_discrete's). */
+GEAR_NOINLINE static int step_exact_full(gear_tick *self)
+{
+    gear_state s;
+    gear_real rows[GEAR_NX];
+    int far;
+    gear_exact_held_rows(&self->tab->c, self->u[0], self->u[1], rows);
+    GEAR_COPY_CORE(&s, &self->s);
+    far = gear_exact_advance_near(&s, &self->tab->c, rows);
+    return step_exact_end(self, &s, far);
+}
+
 /* The usual tick: the state in registers (a local gear_state whose address
- * never escapes), stored back when it is finite and theta1 within
- * [0, 2 pi) after at most one revolution's wrap. */
+ * never escapes). */
 int gear_tick_step_exact(gear_tick *self)
 {
     gear_state s;
     int far;
-    GEAR_COPY_CORE(&s, &self->s);
-    far = gear_exact_advance_near(&s, &self->tab->c, self->u);
-    if (far || !gear_real_finite(s.x[GEAR_X_W1])) {
-        gear_state t; /* another object: s stays in registers */
-        GEAR_COPY_CORE(&t, &s);
-        return step_exact_far(self, &t, far);
+    if (!self->tab->mo.on) {
+        return step_exact_full(self);
     }
-    GEAR_COPY_CORE(&self->s, &s);
-    ++self->n;
-    return GEAR_OK;
+    GEAR_COPY_CORE(&s, &self->s);
+    far = modal_advance_near(&s, self->tab, self->u);
+    return step_exact_end(self, &s, far);
 }
 
 static void rest(gear_tick *self)
@@ -100,6 +197,5 @@ int gear_tick_init_table_core(gear_tick *self, const gear_tick_table *tab)
     rest(self);
     self->tab = tab;
     self->rk = NULL;
-    gear_exact_held_rows(&tab->c, GEAR_R(0.0), GEAR_R(0.0), self->u);
-    return GEAR_OK;
+    return gear_tick_set_inputs(self, GEAR_R(0.0), GEAR_R(0.0));
 }

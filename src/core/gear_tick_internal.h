@@ -15,4 +15,12 @@ int gear_tick_step_exact(gear_tick *self) __attribute__((weak));
 int gear_tick_step_exact(gear_tick *self);
 #endif
 
+/* The modal form of the vibration block's step (gear_modal.c) from E, the
+ * 6 x 9 rows of gear_discrete_exact_z (destroyed: work area), with the
+ * momentum gains k (gear_discrete_k) and the tick h. Writes mo (mo->on = 1)
+ * and returns 0; -1 (mo->on = 0, the rest zero) when the block has no
+ * well-conditioned modal form. Stack: about 1.1 KiB. */
+int gear_modal_compute(double *E, const double k[3], double h,
+                       gear_tick_modal *mo);
+
 #endif /* GEAR_TICK_INTERNAL_H */

@@ -6,6 +6,8 @@
 #include "gear/gear_tick.h"
 #include "gear_compensated.h"
 #include "gear_discrete_internal.h"
+#include "gear_linalg.h"
+#include "gear_tick_internal.h"
 
 /* 1 when every value of v[0..n) is finite in gear_real. */
 static int finite_reals(const gear_real *v, size_t n)
@@ -19,14 +21,23 @@ static int finite_reals(const gear_real *v, size_t n)
     return 1;
 }
 
-/* The 9 x 9 exponential's result E, in a frame of its own. */
-static GEAR_NOINLINE int table_coef(gear_discrete_coef *c, const gear_params *p,
-                                    double h)
+/* The 9 x 9 exponential's result E, in a frame of its own: the full step
+ * (c) and its modal form (mo; mo->on = 0 when it has none). */
+static GEAR_NOINLINE int table_coef(gear_discrete_coef *c, gear_tick_modal *mo,
+                                    const gear_params *p, double h)
 {
-    double E[GEAR_NZ * GEAR_NZA];
+    double E[GEAR_NZ * GEAR_NZA], k[3];
     int err = gear_discrete_exact_z(p, h, E);
     if (err == GEAR_OK) {
         err = gear_discrete_coef_init_z(c, p, h, E);
+    }
+    if (err == GEAR_OK) {
+        gear_discrete_k(p, k);
+        if (gear_modal_compute(E, k, h, mo) == 0 &&
+            !finite_reals(&mo->B[0][0],
+                          (sizeof *mo - sizeof mo->on) / sizeof(gear_real))) {
+            gear_zero_bytes(mo, sizeof *mo); /* beyond float: the full step */
+        }
     }
     return err;
 }
@@ -49,7 +60,7 @@ int gear_tick_table_compute(gear_tick_table *tab, const gear_params *p,
     /* written in place (no copy of the table on the stack); refused by
      * gear_tick_init_table until complete */
     tab->magic = 0u;
-    err = table_coef(&tab->c, p, tick_s);
+    err = table_coef(&tab->c, &tab->mo, p, tick_s);
     if (err != GEAR_OK) {
         return err;
     }

@@ -236,6 +236,20 @@ static void float_split(double h, float out[4])
     out[3] = h_r - h_hi;
 }
 
+/* The table's modal form (gear_tick_modal), double values as put_rows. */
+static void put_tick_modal(FILE *f, const gear_tick_modal *mo, int is_float)
+{
+    fprintf(f, "        .on = %uu,\n", (unsigned)mo->on);
+    put_rows(f, "B", &mo->B[0][0], 3, 4, is_float);
+    put_rows(f, "G", &mo->G[0][0], GEAR_NU, GEAR_NZ, is_float);
+    put_reals(f, "ks", mo->ks, GEAR_NZ, is_float);
+    put_reals(f, "kv", mo->kv, GEAR_NZ, is_float);
+    put_reals(f, "hkv", mo->hkv, GEAR_NZ, is_float);
+    put_rows(f, "V", &mo->V[0][0], GEAR_NZ, GEAR_NZ, is_float);
+    put_rows(f, "W", &mo->W[0][0], GEAR_NZ, GEAR_NZ, is_float);
+    fputs("    }};\n", f);
+}
+
 /* The tick runtime's table (gear_tick.h) for one build: the double table's
  * values, rounded to float for the float build, whose split of h is its own. */
 static void put_tick_table(FILE *f, const gear_tick_table *t, int is_float)
@@ -279,7 +293,8 @@ static void put_tick_table(FILE *f, const gear_tick_table *t, int is_float)
     put_real(f, t->rho, is_float, ",\n    .inv_rg = ");
     put_real(f, t->inv_rg, is_float, ",\n    .kmb = ");
     put_real(f, t->kmb, is_float, ",\n    .qmb = ");
-    put_real(f, t->qmb, is_float, "};\n");
+    put_real(f, t->qmb, is_float, ",\n    .mo = {\n");
+    put_tick_modal(f, &t->mo, is_float);
 }
 
 static void write_header(FILE *f, const gear_run *r, long tick_us,

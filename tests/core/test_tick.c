@@ -49,29 +49,120 @@ static int same_ticks(const gear_tick *t, const gear_tick *u)
     return same_tick(t, &b);
 }
 
-/* EXACT: each tick equals gear_discrete_step_torques, bit for bit. */
-START_TEST(exact_tick_equals_discrete_stepper)
+/* 300 ticks of tab beside gear_discrete_step_torques on the model of p
+ * from rest (step h, s); returns the largest difference of a state
+ * component normalised by the component's largest magnitude, or asserts
+ * them equal bit for bit (bitwise = 1). */
+static double run_beside_discrete(const gear_tick_table *tab,
+                                  const gear_params *p, double h, int bitwise)
 {
-    static gear_tick_table tab;
     gear_tick tk;
     gear_model m;
     gear_state s0;
     gear_discrete ds;
-    int i;
-    ck_assert_int_eq(gear_tick_table_compute(&tab, &P, 1e-3), GEAR_OK);
-    ck_assert_int_eq(gear_tick_init_table(&tk, &tab, &P), GEAR_OK);
-    gear_model_init(&m, &P);
+    double diff[GEAR_NX] = {0.0}, big[GEAR_NX] = {0.0}, worst = 0.0;
+    int i, j;
+    ck_assert_int_eq(gear_tick_init_table(&tk, tab, p), GEAR_OK);
+    gear_model_init(&m, p);
     gear_state_init(&s0, &m, GEAR_START_REST, 0.0, 0.0, 0.0);
-    gear_discrete_init(&ds, &m, &s0, 1e-3, 0.0, GEAR_DISCRETE_EXACT);
+    gear_discrete_init(&ds, &m, &s0, h, 0.0, GEAR_DISCRETE_EXACT);
     for (i = 0; i < 300; ++i) {
         const gear_real tin = (gear_real)(i < 100 ? 35.0 : -20.0 + 0.1 * i);
         const gear_real tout = (gear_real)(i < 150 ? 0.0 : 10.0);
         ck_assert_int_eq(gear_tick_set_inputs(&tk, tin, tout), GEAR_OK);
         ck_assert_int_eq(gear_tick_step(&tk), GEAR_OK);
         gear_discrete_step_torques(&ds, tin, tout);
-        ck_assert_msg(same_tick(&tk, &ds.s), "tick %d", i);
+        if (bitwise) {
+            ck_assert_msg(same_tick(&tk, &ds.s), "tick %d", i);
+        } else {
+            const gear_state s = tick_state(&tk);
+            ck_assert(s.rev == ds.s.rev);
+            for (j = 0; j < GEAR_NX; ++j) {
+                const double a = (double)s.x[j], b = (double)ds.s.x[j];
+                diff[j] = fmax(diff[j], fabs(a - b));
+                big[j] = fmax(big[j], fabs(b));
+            }
+        }
     }
     ck_assert_uint_eq(tk.n, 300u);
+    for (j = 0; j < GEAR_NX; ++j) {
+        if (big[j] > 0.0) {
+            worst = fmax(worst, diff[j] / big[j]);
+        }
+    }
+    return worst;
+}
+
+/* EXACT, the full 6 x 6 step (a table without its modal form): each tick
+ * equals gear_discrete_step_torques, bit for bit. */
+START_TEST(exact_tick_equals_discrete_stepper)
+{
+    static gear_tick_table tab;
+    ck_assert_int_eq(gear_tick_table_compute(&tab, &P, 1e-3), GEAR_OK);
+    ck_assert_uint_eq(tab.mo.on, 1u);
+    tab.mo.on = 0u; /* the full step */
+    (void)run_beside_discrete(&tab, &P, 1e-3, 1);
+}
+END_TEST
+
+/* EXACT in modal coordinates (Table 1's table): the same steps as
+ * gear_discrete_step_torques to round-off (the modal basis is well
+ * conditioned). */
+START_TEST(modal_tick_near_discrete_stepper)
+{
+    static gear_tick_table tab;
+    double err;
+    ck_assert_int_eq(gear_tick_table_compute(&tab, &P, 1e-3), GEAR_OK);
+    ck_assert_uint_eq(tab.mo.on, 1u);
+    err = run_beside_discrete(&tab, &P, 1e-3, 0);
+    ck_assert(err < (GEAR_REAL_IS_FLOAT ? 5e-6 : 1e-13)); /* 3.5e-7, 1.4e-15 */
+}
+END_TEST
+
+/* kc = 0 (a defective zero eigenvalue: a Jordan pair in one plane) keeps a
+ * modal form; with no damping and no coupling stiffness either, the zero
+ * eigenvalue is shared by two planes: the table keeps the full step, whose
+ * ticks equal gear_discrete's bit for bit. */
+START_TEST(modal_form_or_full_step)
+{
+    static gear_tick_table tab;
+    gear_params q = P;
+    double err;
+    q.kc = 0.0;
+    ck_assert_int_eq(gear_tick_table_compute(&tab, &q, 1e-3), GEAR_OK);
+    ck_assert_uint_eq(tab.mo.on, 1u);
+    err = run_beside_discrete(&tab, &q, 1e-3, 0);
+    ck_assert(err < (GEAR_REAL_IS_FLOAT ? 1e-5 : 1e-12));
+    q.qc = 0.0;
+    q.qmb = 0.0;
+    ck_assert_int_eq(gear_tick_table_compute(&tab, &q, 1e-3), GEAR_OK);
+    ck_assert_uint_eq(tab.mo.on, 0u);
+    (void)run_beside_discrete(&tab, &q, 1e-3, 1);
+}
+END_TEST
+
+/* A state set in model coordinates reads back (through the modal basis)
+ * to round-off. */
+START_TEST(modal_state_round_trip)
+{
+    gear_tick tk;
+    gear_state s, r;
+    int j;
+    gear_tick_init_table(&tk, &gearc_tick_table, NULL);
+    s = tick_state(&tk);
+    s.x[GEAR_X_S1] = GEAR_R(2e-3);
+    s.x[GEAR_X_D] = GEAR_R(-4e-6);
+    s.x[GEAR_X_S2] = GEAR_R(1e-3);
+    s.x[GEAR_X_V1] = GEAR_R(0.5);
+    s.x[GEAR_X_VD] = GEAR_R(-3e-3);
+    s.x[GEAR_X_V2] = GEAR_R(0.2);
+    s.x[GEAR_X_W1] = GEAR_R(300.0);
+    ck_assert_int_eq(gear_tick_set_state(&tk, &s), GEAR_OK);
+    r = tick_state(&tk);
+    for (j = 0; j < GEAR_NX; ++j) {
+        ck_assert(fabs((double)r.x[j] - (double)s.x[j]) <=
+                  (GEAR_REAL_IS_FLOAT ? 1e-5 : 1e-13) * fabs((double)s.x[j]));
+    }
 }
 END_TEST
 
@@ -227,9 +318,12 @@ START_TEST(read_outputs)
         ck_assert_double_eq_tol(o.omega[i], om[i], tol * fabs(om[i]) + 1e-12);
     }
     ck_assert(o.theta1_rev == tk.s.rev);
-    ck_assert(o.mesh_deflection == tk.s.x[GEAR_X_D]);
-    ck_assert_double_eq_tol(o.mesh_force, gear_model_mesh_force(&m, tk.s.x),
-                            1e-5 * fabs(o.mesh_force));
+    {
+        const gear_state s = tick_state(&tk);
+        ck_assert(o.mesh_deflection == s.x[GEAR_X_D]);
+        ck_assert_double_eq_tol(o.mesh_force, gear_model_mesh_force(&m, s.x),
+                                1e-5 * fabs(o.mesh_force));
+    }
 }
 END_TEST
 
@@ -260,6 +354,9 @@ int main(void)
     tcase_add_checked_fixture(tc, setup, NULL);
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, exact_tick_equals_discrete_stepper);
+    tcase_add_test(tc, modal_tick_near_discrete_stepper);
+    tcase_add_test(tc, modal_form_or_full_step);
+    tcase_add_test(tc, modal_state_round_trip);
     tcase_add_test(tc, exported_table_equals_computed);
     tcase_add_test(tc, table_checked_against_model);
     tcase_add_test(tc, bad_inputs_refused_state_kept);

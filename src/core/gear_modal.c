@@ -28,8 +28,13 @@
 #define N GEAR_NZ
 #define LD GEAR_NZA /* row stride of E (and of F, W kept in it) */
 #define QR_MAX_ITER 60
-#define COND_MAX 1e4        /* ||V||_1 ||W||_1 in balanced coordinates */
-#define OFF_BLOCK_TOL 1e-10 /* off-block part of W Fm V, relative */
+#define COND_MAX 1e4 /* ||V||_1 ||W||_1 in balanced coordinates */
+/* F V_b - V_b B_b relative to ||F||_1: the plane's accuracy. Table 1:
+ * 2.6e-16; over 1000 random parameter sets (inertias x 0.1..10, stiffnesses
+ * x 0.01..100, dampings x 0.01..100 or 0, ticks 1e-5..1e-2 s) 94 % modal
+ * and those within 6e-10 normalised of the full step over 500 ticks in
+ * double (5e-12 for residuals below 1e-14); float: its own rounding. */
+#define OFF_BLOCK_TOL 1e-12
 
 /* One Householder reflector P = I - 2 v v^T / (v^T v) of length n that
  * maps x to (-sign(x0) |x|, 0, ...): v in v[0..n), returns v^T v / 2

@@ -197,5 +197,5 @@ int gear_tick_init_table_core(gear_tick *self, const gear_tick_table *tab)
     rest(self);
     self->tab = tab;
     self->rk = NULL;
-    return gear_tick_set_inputs(self, GEAR_R(0.0), GEAR_R(0.0));
+    return GEAR_OK; /* torques 0: rest's zero u (gear_tick_set_inputs) */
 }

@@ -141,6 +141,45 @@ START_TEST(modal_form_or_full_step)
 }
 END_TEST
 
+/* Random parameter sets (a fixed sequence): each table has a modal form
+ * whose ticks stay near gear_discrete's, or keeps the full step, bit for
+ * bit with it. */
+START_TEST(modal_form_random_models)
+{
+    static gear_tick_table tab;
+    unsigned seed = 12345u, modal = 0u;
+    int it, j;
+    for (it = 0; it < 40; ++it) {
+        gear_params q = P;
+        double f[9], h;
+        for (j = 0; j < 9; ++j) { /* log-uniform factors in [0.01, 100] */
+            seed = seed * 1103515245u + 12345u;
+            f[j] = pow(10.0, 4.0 * (double)(seed >> 8) / 16777216.0 - 2.0);
+        }
+        q.Im *= sqrt(f[0]);
+        q.Ip *= sqrt(f[1]);
+        q.Ig *= sqrt(f[2]);
+        q.IL *= sqrt(f[3]);
+        q.kc *= f[4];
+        q.kmb *= f[5];
+        q.qc *= it % 5 == 1 ? 0.0 : f[6];
+        q.qmb *= it % 7 == 2 ? 0.0 : f[7];
+        h = 1e-3 * sqrt(f[8]);
+        ck_assert_int_eq(gear_tick_table_compute(&tab, &q, h), GEAR_OK);
+        if (tab.mo.on) {
+            ++modal;
+            /* float: both steps' own rounding (the full step's is up to
+             * 4.5e-5 of the double reference here, the modal one's 8.6e-5) */
+            ck_assert(run_beside_discrete(&tab, &q, h, 0) <
+                      (GEAR_REAL_IS_FLOAT ? 3e-4 : 1e-8));
+        } else {
+            (void)run_beside_discrete(&tab, &q, h, 1);
+        }
+    }
+    ck_assert_uint_ge(modal, 30u);
+}
+END_TEST
+
 /* A state set in model coordinates reads back (through the modal basis)
  * to round-off. */
 START_TEST(modal_state_round_trip)
@@ -419,6 +458,7 @@ int main(void)
     tcase_add_test(tc, modal_tick_near_discrete_stepper);
     tcase_add_test(tc, modal_form_or_full_step);
     tcase_add_test(tc, modal_state_round_trip);
+    tcase_add_test(tc, modal_form_random_models);
     tcase_add_test(tc, exported_table_equals_computed);
     tcase_add_test(tc, table_checked_against_model);
     tcase_add_test(tc, bad_inputs_refused_state_kept);

@@ -19,5 +19,6 @@ set(GEAR_CORE_SOURCES
   src/core/gear_state.c
   src/core/gear_tick.c
   src/core/gear_tick_exact.c
+  src/core/gear_tick_full.c
   src/core/gear_tick_rk4.c
   src/core/gear_tick_table.c)

@@ -72,6 +72,8 @@ extern "C" {
 #define GEAR_TICK_MAGIC                                                        \
     (0x47540000u | (GEAR_TICK_TABLE_VERSION << 8) | (uint32_t)sizeof(gear_real))
 
+struct gear_tick;
+
 /* The EXACT tick's vibration block in modal coordinates: z = V m, with
  * m = W z (W = V^-1) in three decoupled pairs, each stepped by its own 2 x 2
  * block of F - I (12 multiply-adds instead of the 36 of the 6 x 6 block).
@@ -88,6 +90,9 @@ typedef struct gear_tick_modal {
     gear_real hkv[GEAR_NZ];        /* -h kv: the rates' gains on th1 */
     gear_real V[GEAR_NZ][GEAR_NZ]; /* z = V m */
     gear_real W[GEAR_NZ][GEAR_NZ]; /* m = W z */
+    /* the full 6 x 6 step, gear_tick_step_full, when on = 0 (may be null
+     * when on = 1: an exported table with a modal form links none of it) */
+    int (*full)(struct gear_tick *self);
 } gear_tick_modal;
 
 /* The EXACT stepper's coefficients for one tick: const, made once. Read by
@@ -106,8 +111,6 @@ typedef struct gear_tick_table {
     gear_real qmb;      /* mesh damping, N s/m */
     gear_tick_modal mo; /* the tick's modal form (c: the full step) */
 } gear_tick_table;
-
-struct gear_tick;
 
 /* The RK4 stepper's work area: the caller's model (gear_model_init, and
  * gear_model_set_mesh for a nonlinear mesh) and its stepper. (ro) */
@@ -229,6 +232,10 @@ int gear_tick_set_state(gear_tick *self, const gear_state *s);
  * Tin is one addition per pair and Tout one multiply-add per row), so that
  * a new torque every tick costs set_inputs alone: three multiplies. */
 int gear_tick_set_inputs(gear_tick *self, gear_real tin_Nm, gear_real tout_Nm);
+
+/* The EXACT tick's full 6 x 6 step, for a table without a modal form: named
+ * by the table (gear_tick_modal.full), not called directly. */
+int gear_tick_step_full(gear_tick *self);
 
 /* One tick with the torques in force. GEAR_OK, or GEAR_ERR_DIVERGED when the
  * state would go non-finite (or past GEAR_REV_MAX revolutions): the state is

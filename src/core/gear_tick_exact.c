@@ -38,9 +38,7 @@ uint32_t gear_tick_fingerprint(const gear_params *p, uint32_t tick_us)
     return h;
 }
 
-/* The rare end of a tick: theta1 more than a revolution out of [0, 2 pi)
- * (far), or the state not finite. s is the stepped state. */
-GEAR_NOINLINE static int step_exact_far(gear_tick *self, gear_state *s, int far)
+GEAR_NOINLINE int gear_tick_step_far(gear_tick *self, gear_state *s, int far)
 {
     if (far) {
         gear_wrap_angle_far(s);
@@ -132,33 +130,6 @@ GEAR_INLINE int modal_advance_near(gear_state *s, const gear_tick_table *t,
     return gear_exact_rigid(s, &t->c, w1, inc_th, inc_w);
 }
 
-/* The end of a tick: s stored back when it is finite and theta1 within
- * [0, 2 pi) after at most one revolution's wrap, else the rare path. */
-GEAR_INLINE int step_exact_end(gear_tick *self, const gear_state *s, int far)
-{
-    if (far || !gear_real_finite(s->x[GEAR_X_W1])) {
-        gear_state t; /* another object: s stays in registers */
-        GEAR_COPY_CORE(&t, s);
-        return step_exact_far(self, &t, far);
-    }
-    GEAR_COPY_CORE(&self->s, s);
-    ++self->n;
-    return GEAR_OK;
-}
-
-/* A table without a modal form: the full 6 x 6 step (gear_discrete's),
- * its input rows from the torques in force (as gear_discrete's). */
-GEAR_NOINLINE static int step_exact_full(gear_tick *self)
-{
-    gear_state s;
-    gear_real rows[GEAR_NX];
-    int far;
-    gear_exact_held_rows(&self->tab->c, self->u[0], self->u[1], rows);
-    GEAR_COPY_CORE(&s, &self->s);
-    far = gear_exact_advance_near(&s, &self->tab->c, rows);
-    return step_exact_end(self, &s, far);
-}
-
 /* The usual tick: the state in registers (a local gear_state whose address
  * never escapes). */
 int gear_tick_step_exact(gear_tick *self)
@@ -166,11 +137,11 @@ int gear_tick_step_exact(gear_tick *self)
     gear_state s;
     int far;
     if (!self->tab->mo.on) {
-        return step_exact_full(self);
+        return self->tab->mo.full(self); /* gear_tick_step_full */
     }
     GEAR_COPY_CORE(&s, &self->s);
     far = modal_advance_near(&s, self->tab, self->u);
-    return step_exact_end(self, &s, far);
+    return gear_tick_step_end(self, &s, far);
 }
 
 static void rest(gear_tick *self)
@@ -193,6 +164,9 @@ int gear_tick_init_table_core(gear_tick *self, const gear_tick_table *tab)
     }
     if (tab->magic != GEAR_TICK_MAGIC) {
         return GEAR_ERR_RANGE; /* the other build's table, or no table */
+    }
+    if (!tab->mo.on && tab->mo.full == NULL) {
+        return GEAR_ERR_RANGE; /* no modal form and no full step named */
     }
     rest(self);
     self->tab = tab;

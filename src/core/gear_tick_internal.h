@@ -8,12 +8,33 @@
 #define GEAR_TICK_INTERNAL_H
 
 #include "gear/gear_tick.h"
+#include "gear_compensated.h"
 
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__ELF__)
 int gear_tick_step_exact(gear_tick *self) __attribute__((weak));
 #else
 int gear_tick_step_exact(gear_tick *self);
 #endif
+
+/* The rare end of a tick (gear_tick_exact.c): theta1 more than a
+ * revolution out of [0, 2 pi) (far), or the state not finite; s is the
+ * stepped state. */
+int gear_tick_step_far(gear_tick *self, gear_state *s, int far);
+
+/* The end of a tick: s stored back when it is finite and theta1 within
+ * [0, 2 pi) after at most one revolution's wrap, else the rare path. */
+GEAR_INLINE int gear_tick_step_end(gear_tick *self, const gear_state *s,
+                                   int far)
+{
+    if (far || !gear_real_finite(s->x[GEAR_X_W1])) {
+        gear_state t; /* another object: s stays in registers */
+        GEAR_COPY_CORE(&t, s);
+        return gear_tick_step_far(self, &t, far);
+    }
+    GEAR_COPY_CORE(&self->s, s);
+    ++self->n;
+    return GEAR_OK;
+}
 
 /* The modal form of the vibration block's step (gear_modal.c) from E, the
  * 6 x 9 rows of gear_discrete_exact_z (destroyed: work area), with the

@@ -33,11 +33,15 @@ static GEAR_NOINLINE int table_coef(gear_discrete_coef *c, gear_tick_modal *mo,
     }
     if (err == GEAR_OK) {
         gear_discrete_k(p, k);
+        const size_t nreal =
+            (size_t)((const char *)(&mo->W[GEAR_NZ - 1][GEAR_NZ - 1] + 1) -
+                     (const char *)&mo->B[0][0]) /
+            sizeof(gear_real);
         if (gear_modal_compute(E, k, h, mo) == 0 &&
-            !finite_reals(&mo->B[0][0],
-                          (sizeof *mo - sizeof mo->on) / sizeof(gear_real))) {
+            !finite_reals(&mo->B[0][0], nreal)) {
             gear_zero_bytes(mo, sizeof *mo); /* beyond float: the full step */
         }
+        mo->full = gear_tick_step_full;
     }
     return err;
 }

@@ -247,7 +247,8 @@ static void put_tick_modal(FILE *f, const gear_tick_modal *mo, int is_float)
     put_reals(f, "hkv", mo->hkv, GEAR_NZ, is_float);
     put_rows(f, "V", &mo->V[0][0], GEAR_NZ, GEAR_NZ, is_float);
     put_rows(f, "W", &mo->W[0][0], GEAR_NZ, GEAR_NZ, is_float);
-    fputs("    }};\n", f);
+    /* the full step's code only for a table that needs it */
+    fprintf(f, "        .full = %s}};\n", mo->on ? "0" : "gear_tick_step_full");
 }
 
 /* The tick runtime's table (gear_tick.h) for one build: the double table's

@@ -238,6 +238,12 @@ START_TEST(table_checked_against_model)
     ck_assert_uint_ne(gear_tick_fingerprint(&P, 1000u),
                       gear_tick_fingerprint(&P, 999u));
     bad = gearc_tick_table;
+    bad.mo.on = 0u; /* no modal form, and no full step named (0) */
+    ck_assert(gearc_tick_table.mo.on == 1u && bad.mo.full == NULL);
+    ck_assert_int_eq(gear_tick_init_table(&tk, &bad, NULL), GEAR_ERR_RANGE);
+    bad.mo.full = gear_tick_step_full;
+    ck_assert_int_eq(gear_tick_init_table(&tk, &bad, NULL), GEAR_OK);
+    bad = gearc_tick_table;
     bad.magic ^= 0xcu; /* the other real type: 4 <-> 8 */
     ck_assert_int_eq(gear_tick_init_table(&tk, &bad, NULL), GEAR_ERR_RANGE);
     ck_assert_int_eq(gear_tick_init_table(NULL, &bad, NULL), GEAR_ERR_NULL);

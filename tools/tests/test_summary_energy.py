@@ -38,6 +38,7 @@ def run_summary(params, extra, tmp_path):
                        capture_output=True, text=True, check=True)
     if "integrated alongside the run" not in p.stderr:
         pytest.skip("gearc without src/analysis's one-pass balance")
+    (tmp_path / "stderr.txt").write_text(p.stderr)
     num = r"([-+0-9.e]+)"
     terms = {}
     m = re.search(r"work of Tin %s J, of Tout %s J" % (num, num), p.stderr)
@@ -232,7 +233,7 @@ def piecewise_integral(f, dl, b, h, contact_only, deg):
 
 
 @pytest.mark.parametrize("damping", ["contact", "always", "relative", "relative-contact",
-                                     "contact-sine"])
+                                     "contact-sine", "always-arkode"])
 def test_backlash_terms_match_quadrature_of_the_run(tmp_path, damping):
     # examples/backlash_ks.params rattles: a transmission error 1.5 um
     # cos(zp theta2) against a 10 um clearance; the mesh damped in contact
@@ -246,6 +247,13 @@ def test_backlash_terms_match_quadrature_of_the_run(tmp_path, damping):
     extra = ["--dt", str(h), "--output-dt", str(h), "--t-end", "0.01"]
     if damping.startswith("relative"):
         extra += ["--set", "mesh_damping=relative"]
+    if damping.endswith("arkode"):
+        # ARKode's stages, its steps those of the rows (each a stop); with
+        # the damping throughout the integrand has no jump (contact-only
+        # damping: see the closing note of issue 18, 1.3e-8 at rtol 1e-8)
+        if not have_arkode():
+            pytest.skip("gearc without SUNDIALS")
+        extra += ["--solver", "arkode"]
     if "contact" in damping:
         extra += ["--set", "backlash_damping=contact"]
     sine, run_params = None, params
@@ -339,7 +347,7 @@ PROFILES = {
 }
 
 
-@pytest.mark.parametrize("solver", ["rk4", "rk4-stagewise"])
+@pytest.mark.parametrize("solver", ["rk4", "rk4-stagewise", "exact"])
 @pytest.mark.parametrize("case", sorted(PROFILES))
 def test_profile_terms_match_quadrature_of_the_run(tmp_path, case, solver):
     # time-varying torques (issue 18): on the run's own points (the
@@ -388,3 +396,74 @@ def test_profile_terms_match_quadrature_of_the_run(tmp_path, case, solver):
         assert rel(rb, r6) < REF_TOL, (k, rb, r6)
         ref[k] = rb
     check(terms, ref, "profile %s %s" % (case, solver))
+    if solver == "exact":
+        # the exact solver at its default step, the corners inside steps
+        # (which it splits): pwl: output_dt = 1e-4 s, and with ramps its
+        # points are samples of the one exact solution, so the same
+        # reference holds; sine: the automatic step output_dt / 7, where
+        # the quadratic through each step's three torque samples is within
+        # 2e-11 of the sine (gear_discrete.h: 4.7e-8 normalised at 1e-4 s,
+        # 4th order), so its trajectory is the fine run's to that, and the
+        # reference holds again; the CSV again that of the plain run
+        coarse = ["--t-end", "0.02", "--solver", "exact"]
+        terms_c, _ = run_summary(str(params), coarse, tmp_path)
+        err = open(tmp_path / "stderr.txt").read()
+        assert "step by step in closed form" in err
+        check(terms_c, ref, "profile %s exact, default step" % case)
+        # and the balance of the run's own trajectory closes (the terms
+        # and the energies at its end points: 2e-16 pwl, 5e-15 sine)
+        resid = float(re.search(r"= ([-+0-9.e]+) of the input work", err).group(1))
+        print("profile %s exact, default step: residual %.3g of the input work" % (case, resid))
+        assert resid < 1e-12
+        subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + coarse, check=True)
+        assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()
+
+
+def have_arkode():
+    p = subprocess.run([GEARC, "--help"], capture_output=True, text=True)
+    return "arkode" in p.stdout + p.stderr and subprocess.run(
+        [GEARC, "--batch", os.path.join(ROOT, "examples", "table1.params"), "--solver",
+         "arkode", "--t-end", "1e-3", "--output-dt", "1e-3"], capture_output=True).returncode == 0
+
+
+def test_arkode_terms_in_one_pass(tmp_path):
+    # --solver arkode: the terms at ARKode's own stages of each accepted
+    # step, with the method's weights (src/offline/gear_arkode_energy.c):
+    # (1) rows every 1e-6 s (each an ARKode stop, so its steps are those
+    # rows' intervals) against Boole on the rows, its own error asserted
+    # first; (2) at the default rows (1e-4 s; ARKode's own long steps) and
+    # --rtol 1e-12, where its trajectory is the exact solution's to 1e-12,
+    # against the exact solver's closed form (shown above to be 5e-13 from
+    # Boole on its rows); at the default rtol 1e-8 the terms move with the
+    # run's own error (d_qmb 7.8e-9 from the exact solution; 2.2e-10 at
+    # 1e-10), as its states do; (3) the CSV bit for bit that of the run
+    # without --summary (the driver takes one step an Evolve call then)
+    if not have_arkode():
+        pytest.skip("gearc without SUNDIALS")
+    params = os.path.join(ROOT, "examples", "table1.params")
+    h = 1e-6
+    fine = ["--solver", "arkode", "--dt", str(h), "--output-dt", str(h), "--t-end", "0.02"]
+    terms, x = run_summary(params, fine, tmp_path)
+    assert "arkode, " in open(tmp_path / "stderr.txt").read()
+    check(terms, table1_reference(params, x, h), "arkode, rows at 1e-6 s")
+    tight, _ = run_summary(params, ["--solver", "arkode", "--rtol", "1e-12"], tmp_path)
+    exact, _ = run_summary(params, ["--solver", "exact"], tmp_path)
+    exact = {k: v for k, v in exact.items() if v != 0.0}  # Tout = 0
+    check(tight, exact, "arkode --rtol 1e-12, default rows, against exact")
+    terms_d, _ = run_summary(params, ["--solver", "arkode"], tmp_path)
+    for k in exact:
+        print("arkode, default rtol, against exact", k, "%.3g" % rel(terms_d[k], exact[k]))
+    subprocess.run([GEARC, "--batch", params, "--solver", "arkode", "-o",
+                    str(tmp_path / "plain.csv")], check=True)
+    assert (tmp_path / "plain.csv").read_bytes() == (tmp_path / "steps.csv").read_bytes()
+
+
+@pytest.mark.parametrize("solver", ["arkode-implicit", "arkode-rk4"])
+def test_other_arkode_solvers_keep_the_second_pass(tmp_path, solver):
+    if not have_arkode():
+        pytest.skip("gearc without SUNDIALS")
+    params = os.path.join(ROOT, "examples", "table1.params")
+    p = subprocess.run([GEARC, "--batch", params, "--solver", solver, "--summary", "--t-end",
+                        "0.005", "-o", str(tmp_path / "o.csv")],
+                       capture_output=True, text=True, check=True)
+    assert "a second pass" in p.stderr, p.stderr

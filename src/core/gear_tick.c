@@ -14,33 +14,10 @@
 #define R_TWO_PI GEAR_R(6.283185307179586)
 #endif
 
-/* The vibration block z in gear_x_index order (the slots of m too). */
-static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
-                                GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
-
 /* 1 when the tick keeps modal coordinates (gear_tick_modal). */
 static int is_modal(const gear_tick *self)
 {
     return self->tab != NULL && self->tab->mo.on;
-}
-
-/* y = M v over the z slots of x (M: V or W of the modal form), into the
- * z slots of out. */
-static void modal_map(const gear_real (*M)[GEAR_NZ], const gear_real *x,
-                      gear_real *out)
-{
-    gear_real v[GEAR_NZ];
-    int i, j;
-    for (j = 0; j < GEAR_NZ; ++j) {
-        v[j] = x[ZI[j]];
-    }
-    for (i = 0; i < GEAR_NZ; ++i) {
-        gear_real s = GEAR_R(0.0);
-        for (j = 0; j < GEAR_NZ; ++j) {
-            s += M[i][j] * v[j];
-        }
-        out[ZI[i]] = s;
-    }
 }
 
 /* 1 when |v| <= max (0 for NaN). */
@@ -114,7 +91,7 @@ int gear_tick_set_state(gear_tick *self, const gear_state *s)
     }
     GEAR_COPY_CORE(&self->s, s);
     if (is_modal(self)) {
-        modal_map(self->tab->mo.W, s->x, self->s.x); /* m = W z */
+        gear_tick_modal_map(self->tab->mo.W, s->x, self->s.x); /* m = W z */
     }
     if (self->rk != NULL) {
         self->rk->rk.s = *s; /* its quadratures */
@@ -137,7 +114,7 @@ void gear_tick_get_state(const gear_tick *self, gear_state *out)
     (void)i;
     GEAR_COPY_CORE(out, &self->s);
     if (is_modal(self)) {
-        modal_map(self->tab->mo.V, self->s.x, out->x); /* z = V m */
+        gear_tick_modal_map(self->tab->mo.V, self->s.x, out->x); /* z = V m */
     }
 }
 
@@ -149,7 +126,7 @@ void gear_tick_read(const gear_tick *self, gear_tick_out *out)
     if (is_modal(self)) {
         z[GEAR_X_TH1] = x[GEAR_X_TH1];
         z[GEAR_X_W1] = x[GEAR_X_W1];
-        modal_map(self->tab->mo.V, x, z); /* z = V m */
+        gear_tick_modal_map(self->tab->mo.V, x, z); /* z = V m */
         x = z;
     }
     if (self->tab != NULL) {

@@ -130,6 +130,27 @@ GEAR_INLINE int modal_advance_near(gear_state *s, const gear_tick_table *t,
     return gear_exact_rigid(s, &t->c, w1, inc_th, inc_w);
 }
 
+/* The vibration block z in gear_x_index order (the slots of m too). */
+static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
+                                GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
+
+void gear_tick_modal_map(const gear_real (*M)[GEAR_NZ], const gear_real *x,
+                         gear_real *out)
+{
+    gear_real v[GEAR_NZ];
+    int i, j;
+    for (j = 0; j < GEAR_NZ; ++j) {
+        v[j] = x[ZI[j]];
+    }
+    for (i = 0; i < GEAR_NZ; ++i) {
+        gear_real s = GEAR_R(0.0);
+        for (j = 0; j < GEAR_NZ; ++j) {
+            s += M[i][j] * v[j];
+        }
+        out[ZI[i]] = s;
+    }
+}
+
 /* The usual tick: the state in registers (a local gear_state whose address
  * never escapes). */
 int gear_tick_step_exact(gear_tick *self)

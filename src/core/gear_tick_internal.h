@@ -10,10 +10,17 @@
 #include "gear/gear_tick.h"
 #include "gear_compensated.h"
 
+/* The same for the modal form's change of coordinates (gear_tick_exact.c):
+ * out's z slots = M times x's z slots (M: V or W of gear_tick_modal); only
+ * a tick with a modal table calls it. */
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__ELF__)
 int gear_tick_step_exact(gear_tick *self) __attribute__((weak));
+void gear_tick_modal_map(const gear_real (*M)[GEAR_NZ], const gear_real *x,
+                         gear_real *out) __attribute__((weak));
 #else
 int gear_tick_step_exact(gear_tick *self);
+void gear_tick_modal_map(const gear_real (*M)[GEAR_NZ], const gear_real *x,
+                         gear_real *out);
 #endif
 
 /* The rare end of a tick (gear_tick_exact.c): theta1 more than a

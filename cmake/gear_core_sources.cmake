@@ -9,6 +9,7 @@ set(GEAR_CORE_SOURCES
   src/core/gear_linear.c
   src/core/gear_mesh.c
   src/core/gear_mesh_setup.c
+  src/core/gear_modal.c
   src/core/gear_model.c
   src/core/gear_params.c
   src/core/gear_profile.c
@@ -18,6 +19,7 @@ set(GEAR_CORE_SOURCES
   src/core/gear_state.c
   src/core/gear_tick.c
   src/core/gear_tick_exact.c
+  src/core/gear_tick_full.c
   src/core/gear_tick_rk4.c
   src/core/gear_tick_rk4_table.c
   src/core/gear_tick_table.c)

@@ -419,7 +419,7 @@ static const gear_tick_table gearc_tick_table = {
  * model's coefficients and the guard's substep from the host. */
 #if GEAR_REAL_IS_FLOAT
 static const gear_tick_rk4_table gearc_tick_rk4_table = {
-    .magic = 0x52340104u,
+    .magic = 0x52340204u,
     .fingerprint = 0x08d44eacu,
     .tick_us = 1000u,
     .substeps = 587u,
@@ -443,7 +443,7 @@ static const gear_tick_rk4_table gearc_tick_rk4_table = {
     .fc_rg = 69.9999f};
 #else
 static const gear_tick_rk4_table gearc_tick_rk4_table = {
-    .magic = 0x52340108u,
+    .magic = 0x52340208u,
     .fingerprint = 0x08d44eacu,
     .tick_us = 1000u,
     .substeps = 587u,

@@ -347,6 +347,26 @@ static void put_tick_rk4_table(FILE *f, const gear_tick_rk4_table *t,
     }
 }
 
+/* The header's RK4 part: gearc_tick_rk4_table for both builds, or why not
+ * (rtab NULL: rk4_err). */
+static void put_rk4_block(FILE *f, const gear_tick_rk4_table *rtab, int rk4_err)
+{
+    fputs(
+        "#endif\n\n/* The linear RK4 tick's table: gear_tick_init_rk4_table(\n"
+        " * &tick, &work, &model, &gearc_tick_rk4_table, &params); the\n"
+        " * model's coefficients and the guard's substep from the host. */\n"
+        "#if GEAR_REAL_IS_FLOAT\n",
+        f);
+    if (rtab != NULL) {
+        put_tick_rk4_table(f, rtab, 1);
+        fputs("#else\n", f);
+        put_tick_rk4_table(f, rtab, 0);
+    } else {
+        fprintf(f, "/* none: %s */\n#else\n/* none */\n",
+                gear_strerror(rk4_err));
+    }
+}
+
 static void write_header(FILE *f, const gear_run *r, long tick_us,
                          const gear_discrete_matrices *m,
                          const gear_tick_table *tab,
@@ -439,20 +459,7 @@ static void write_header(FILE *f, const gear_run *r, long tick_us,
     put_tick_table(f, tab, 1);
     fputs("#else\n", f);
     put_tick_table(f, tab, 0);
-    fputs(
-        "#endif\n\n/* The linear RK4 tick's table: gear_tick_init_rk4_table(\n"
-        " * &tick, &work, &model, &gearc_tick_rk4_table, &params); the\n"
-        " * model's coefficients and the guard's substep from the host. */\n"
-        "#if GEAR_REAL_IS_FLOAT\n",
-        f);
-    if (rtab != NULL) {
-        put_tick_rk4_table(f, rtab, 1);
-        fputs("#else\n", f);
-        put_tick_rk4_table(f, rtab, 0);
-    } else {
-        fprintf(f, "/* none: %s */\n#else\n/* none */\n",
-                gear_strerror(rk4_err));
-    }
+    put_rk4_block(f, rtab, rk4_err);
     fputs("#endif\n#endif /* GEAR_TICK_H */\n\n#endif /* GEARC_DISCRETE_TICK_H "
           "*/\n",
           f);

@@ -132,6 +132,10 @@ typedef struct gear_discrete {
     /* (ro) cache of the held-input terms for the last (tin, tout) */
     gear_real held_tin, held_tout, held_u[GEAR_NX]; /* input rows */
     int held_valid;
+    /* (ro) after a gear_discrete_step with profiles: Tin, Tout (N m) as the
+     * step sampled them at its end (on its last piece), for quadratures
+     * along the run; not set by constant torques or step_torques */
+    gear_real u_end[2];
 } gear_discrete;
 
 /* 1 when the model is linear and time-invariant (the fast paths apply).

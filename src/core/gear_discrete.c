@@ -336,11 +336,12 @@ void gear_discrete_step_torques(gear_discrete *self, gear_real tin_Nm,
 }
 
 /* One step of length c->h_r from t with the model's profiles, sampled as
- * gear_rk4 does: at t, t + h/2 and t + h on the piece of the midpoint. The
- * midpoint sample matters only for curved (sine) inputs or RK4. */
+ * gear_rk4 does: at t, t + h/2 and t + h on the piece of the midpoint (the
+ * end sample kept in u_end). The midpoint sample matters only for curved
+ * (sine) inputs or RK4. */
 static void profile_step(const gear_model *m, gear_state *s,
                          const gear_discrete_coef *c, gear_discrete_kind kind,
-                         gear_time t)
+                         gear_time t, gear_real u_end[2])
 {
     const gear_real h = c->h_r;
     const gear_time t_mid = t + (gear_time)(GEAR_R(0.5) * h);
@@ -359,6 +360,8 @@ static void profile_step(const gear_model *m, gear_state *s,
     }
     input_rows(c, u0, du, dd, u);
     gear_exact_advance(s, c, u);
+    u_end[0] = u1[0];
+    u_end[1] = u1[1];
 }
 
 /* A piece of a split step: its own matrices, computed here. */
@@ -372,7 +375,7 @@ static void sub_step(gear_discrete *self, gear_time t, gear_real len_r)
         return; /* a piece below gear_real's resolution: nothing to do */
     }
     gear_discrete_coef_init(&c, self->model->p, &mats); /* h_lo = 0 */
-    profile_step(self->model, &self->s, &c, self->kind, t);
+    profile_step(self->model, &self->s, &c, self->kind, t, self->u_end);
 }
 
 gear_time gear_discrete_time(const gear_discrete *self)
@@ -395,7 +398,8 @@ static void discrete_piece(void *ctx, gear_time t, gear_real len,
     gear_discrete *self = (gear_discrete *)ctx;
     (void)len_lo;
     if (whole) {
-        profile_step(self->model, &self->s, &self->c, self->kind, t);
+        profile_step(self->model, &self->s, &self->c, self->kind, t,
+                     self->u_end);
     } else {
         sub_step(self, t, len);
     }

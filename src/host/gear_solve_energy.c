@@ -44,104 +44,7 @@
 
 #if GEAR_NQ >= 6
 
-#include "gear_solve_greg.h"
-
-/* The q of each channel (gear_model.quad's order: the works first). */
-static const int q_of[GREG_F] = {2, 3, 4, 5, 0, 1};
-
-/* The energy terms of a run: the totals of the finished stretches and
- * event steps, and the open stretch. */
-typedef struct energy_acc {
-    greg_sum open;
-    double done[GREG_F], done_comp[GREG_F]; /* J */
-    double scale[GREG_F];                   /* qc h, qc h, h, h, h, h */
-    double tin, tout, th1_0, th4_0;
-    int works_points;    /* the works on the points (time-varying torques) */
-    double pend[GREG_F]; /* points not yet in open's sums */
-    uint64_t n_pend;
-    greg_weights_t w;
-} energy_acc;
-
-static void acc_init(energy_acc *a, const gear_run *r)
-{
-    const double h = r->h;
-    memset(a, 0, sizeof *a);
-    greg_weights(a->w);
-    a->scale[0] = r->model.p->qc * h;
-    a->scale[1] = r->model.p->qc * h;
-    a->scale[2] = h;
-    a->scale[3] = h;
-    a->scale[4] = h;
-    a->scale[5] = h;
-    a->works_points = !gear_fast_energy_points(&r->model);
-    a->tin = (double)r->model.tin.value;
-    a->tout = (double)r->model.tout.value;
-}
-
-/* A point of the open stretch, summed plainly until acc_flush. */
-static void acc_point(energy_acc *a, const double f[GREG_F])
-{
-    int j;
-    greg_keep(&a->open, f, a->open.n + a->n_pend);
-    for (j = 0; j < GREG_F; ++j) {
-        a->pend[j] += f[j];
-    }
-    ++a->n_pend;
-}
-
-static void acc_flush(energy_acc *a)
-{
-    greg_add(&a->open, a->pend, a->n_pend);
-    memset(a->pend, 0, sizeof a->pend);
-    a->n_pend = 0;
-}
-
-/* Close the open stretch into the totals. */
-static void acc_close(energy_acc *a)
-{
-    double v[GREG_F];
-    int j;
-    acc_flush(a);
-    greg_value(&a->open, &a->w[0][0], v);
-    for (j = 0; j < GREG_F; ++j) {
-        add_comp(&a->done[j], &a->done_comp[j], a->scale[j] * v[j]);
-    }
-    memset(&a->open, 0, sizeof a->open);
-}
-
-/* Terms computed elsewhere (an event step's stage quadrature), J. */
-static void acc_add(energy_acc *a, const double d[GREG_F])
-{
-    int j;
-    for (j = 0; j < GREG_F; ++j) {
-        add_comp(&a->done[j], &a->done_comp[j], d[j]);
-    }
-}
-
-/* The terms at row (its q), from the totals and the open stretch. */
-static void acc_row(energy_acc *a, gear_row *row, int first, int mesh_exact,
-                    double kmb, double d_0)
-{
-    double v[GREG_F];
-    int j;
-    if (first) {
-        a->th1_0 = row->theta[0];
-        a->th4_0 = row->theta[3];
-    }
-    greg_value(&a->open, &a->w[0][0], v);
-    for (j = 0; j < GREG_F; ++j) {
-        row->q[q_of[j]] = (a->done[j] + a->done_comp[j]) + a->scale[j] * v[j];
-    }
-    if (!a->works_points) {
-        row->q[0] = a->tin * (row->theta[0] - a->th1_0);
-        row->q[1] = 0.0 - a->tout * (row->theta[3] - a->th4_0); /* no -0 */
-    }
-    if (mesh_exact) {
-        /* the linear mesh: the integral of kmb d d', exactly */
-        row->q[5] = 0.5 * kmb * (row->mesh_deflection_m - d_0) *
-                    (row->mesh_deflection_m + d_0);
-    }
-}
+#include "gear_solve_acc.h"
 
 /* ----------------------------------------------- the integrands */
 
@@ -298,12 +201,91 @@ static void profile_step(const gear_run *r, gear_discrete *ds,
     acc_point(a, f);
 }
 
-/* The propagator's rows with time-varying torques (profile_step). */
+/* How many of the next n steps may be taken by plain_run: not among the
+ * first GREG_P points of the open stretch, and more than GREG_RING steps
+ * before a step that a profile corner ends or lies in (the points that a
+ * closed stretch's end corrections read are then in the ring, kept by
+ * profile_step). inv_h = 1/h. */
+static uint64_t plain_steps(const gear_discrete *ds, const energy_acc *a,
+                            uint64_t n, double inv_h)
+{
+    if (a->open.n + a->n_pend < GREG_P) {
+        return 0u;
+    }
+    if (ds->next_corner >= 0.0) {
+        /* the steps before the corner's, with a step of margin for the
+         * rounding of the estimate */
+        const double ahead =
+            (double)(ds->next_corner - gear_discrete_time(ds)) * inv_h -
+            (double)(GREG_RING + 2);
+        if (!(ahead >= (double)n)) {
+            return ahead >= 1.0 ? (uint64_t)ahead : 0u;
+        }
+    }
+    return n;
+}
+
+/* n steps without a corner in or at their ends, their points summed
+ * plainly into the open stretch (as acc_point's, in the same order), the
+ * works with the torques that each step sampled at its end (u_end: no
+ * profile evaluation here); the points from the keep-th on are also kept
+ * in the ring (a row's last GREG_RING: its end corrections read them).
+ * Channel 3 (the elastic work: exact) stays 0, channel 5 too without an
+ * output torque. */
+static void plain_run(const gear_model *m, gear_discrete *ds, energy_acc *a,
+                      uint64_t n, uint64_t keep)
+{
+    const gear_real *x = ds->s.x;
+    const int tout_zero =
+        m->tout.kind == GEAR_PROFILE_CONST && m->tout.value == GEAR_R(0.0);
+    double s0 = a->pend[0], s1 = a->pend[1], s2 = a->pend[2];
+    double s4 = a->pend[4], s5 = a->pend[5];
+    const uint64_t at = a->open.n + a->n_pend; /* the first one's position */
+    uint64_t i;
+    for (i = 0; i < n; ++i) {
+        double w1, f0, f1, f2, f4, f5 = 0.0;
+        gear_discrete_step(ds);
+        w1 = (double)x[GEAR_X_W1];
+        f0 = (double)x[GEAR_X_V1] * (double)x[GEAR_X_V1];
+        f1 = (double)x[GEAR_X_V2] * (double)x[GEAR_X_V2];
+        f2 = (double)x[GEAR_X_VD] * (double)x[GEAR_X_VD];
+        f4 = (double)ds->u_end[0] * w1; /* the step's own end sample */
+        if (!tout_zero) {
+            const double w3 = m->rp_over_rg * (w1 - (double)x[GEAR_X_V1]) -
+                              (double)x[GEAR_X_VD] * m->inv_rg;
+            f5 = -(double)ds->u_end[1] * (w3 - (double)x[GEAR_X_V2]);
+            s5 += f5;
+        }
+        s0 += f0;
+        s1 += f1;
+        s2 += f2;
+        s4 += f4;
+        if (i >= keep) {
+            double *t = a->open.tail[(at + i) % GREG_RING];
+            t[0] = f0;
+            t[1] = f1;
+            t[2] = f2;
+            t[4] = f4;
+            t[5] = f5;
+        }
+    }
+    a->pend[0] = s0;
+    a->pend[1] = s1;
+    a->pend[2] = s2;
+    a->pend[4] = s4;
+    a->pend[5] = s5;
+    a->n_pend += n;
+}
+
+/* The propagator's rows with time-varying torques: runs of plain points
+ * (plain_run) and the steps around the rows' ends and the profiles'
+ * corners one by one (profile_step). */
 static int rows_profiles(const gear_run *r, gear_discrete *ds, uint64_t per_row,
                          energy_acc *a, gear_row_sink sink, void *ctx,
                          char *msg)
 {
     gear_model m_full = r->model;
+    const double inv_h = 1.0 / ds->h;
     double d_0 = 0.0, f[GREG_F];
     uint64_t k, i;
     m_full.quad = stage_terms;
@@ -311,8 +293,18 @@ static int rows_profiles(const gear_run *r, gear_discrete *ds, uint64_t per_row,
                  gear_discrete_time(ds), f);
     greg_point(&a->open, f);
     for (k = 0; k < r->n_rows; ++k) {
-        for (i = 0; k > 0 && i < per_row; ++i) {
-            profile_step(r, ds, &m_full, a);
+        for (i = 0; k > 0 && i < per_row;) {
+            const uint64_t n = plain_steps(ds, a, per_row - i, inv_h);
+            if (n > 0u) {
+                /* the row's last GREG_RING points kept for its end */
+                const uint64_t left = per_row - i;
+                plain_run(&r->model, ds, a, n,
+                          left > GREG_RING ? left - GREG_RING : 0u);
+                i += n;
+            } else {
+                profile_step(r, ds, &m_full, a);
+                ++i;
+            }
         }
         acc_flush(a);
         if (propagator_row(r, ds, k, a, &d_0, sink, ctx, msg) != 0) {

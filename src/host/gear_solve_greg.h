@@ -93,7 +93,8 @@ static inline void greg_point(greg_sum *g, const double f[GREG_F])
     ++g->n;
 }
 
-/* The integral over the stretch so far, in units of h. */
+/* The integral over the stretch so far, in units of h (each channel's
+ * corrections taken off in the order of i). */
 static inline void greg_value(const greg_sum *g, const double *weights,
                               double out[GREG_F])
 {
@@ -101,15 +102,19 @@ static inline void greg_value(const greg_sum *g, const double *weights,
     /* the two ends' points must not overlap */
     const int kmax = n_int / 2u < GREG_K ? (int)(n_int / 2u) : GREG_K;
     const double *w = weights + (size_t)kmax * GREG_P; /* greg_weights_t row */
+    double v[GREG_F];
     int i, j;
     for (j = 0; j < GREG_F; ++j) {
-        double v = g->sum[j] + g->comp[j];
-        for (i = 0; i <= kmax && (uint64_t)i < g->n; ++i) {
-            const unsigned at =
-                (unsigned)((g->n - 1u - (uint64_t)i) % GREG_RING);
-            v -= w[i] * (g->head[i][j] + g->tail[at][j]);
+        v[j] = g->sum[j] + g->comp[j];
+    }
+    for (i = 0; i <= kmax && (uint64_t)i < g->n; ++i) {
+        const double *tail = g->tail[(g->n - 1u - (uint64_t)i) % GREG_RING];
+        for (j = 0; j < GREG_F; ++j) {
+            v[j] -= w[i] * (g->head[i][j] + tail[j]);
         }
-        out[j] = g->n < 2u ? 0.0 : v;
+    }
+    for (j = 0; j < GREG_F; ++j) {
+        out[j] = g->n < 2u ? 0.0 : v[j];
     }
 }
 

@@ -486,6 +486,52 @@ START_TEST(sine_hold_is_fourth_order)
 }
 END_TEST
 
+/* u_end: the torques a step with profiles sampled at its end (what
+ * --summary's works take on the propagator's points): bit for bit
+ * gear_model_torques at t + h on the piece of the midpoint for a whole
+ * step, and the value at the step's end for one split at a corner. */
+START_TEST(end_sample_is_the_steps_own)
+{
+    static gear_model m;
+    static gear_discrete ds;
+    static const gear_time pt[3] = {0.0, 3.05e-4, 1.0};
+    static const gear_real pv[3] = {0.0, 35.0, 20.0};
+    static gear_real slope[3];
+    gear_profile tin, tout;
+    gear_state s;
+    int k, kind, split = 0;
+    for (kind = 0; kind < 2; ++kind) {
+        gear_profile_pwl(&tin, pt, pv, slope, 3);
+        gear_profile_sine(&tout, 5.0, 2.0, 300.0, 0.1);
+        ck_assert_int_eq(gear_model_init(&m, &P), GEAR_OK);
+        ck_assert_int_eq(gear_model_set_profiles(&m, &tin, &tout), GEAR_OK);
+        gear_state_init(&s, &m, GEAR_START_REST, 0.0, 0.0, 0.0);
+        ck_assert_int_eq(
+            gear_discrete_init(&ds, &m, &s, 1e-5, 0.0,
+                               kind ? GEAR_DISCRETE_EXACT : GEAR_DISCRETE_RK4),
+            GEAR_OK);
+        for (k = 0; k < 60; ++k) {
+            const gear_time t = gear_discrete_time(&ds);
+            const gear_time t_end = t + (gear_time)ds.c.h_r;
+            const int whole = !(ds.next_corner > t && ds.next_corner < t_end);
+            gear_real tin_w, tout_w;
+            gear_discrete_step(&ds);
+            if (whole) {
+                gear_model_torques(&m, t_end, t + 0.5 * (gear_time)ds.c.h_r,
+                                   &tin_w, &tout_w);
+                ck_assert(ds.u_end[0] == tin_w && ds.u_end[1] == tout_w);
+            } else {
+                ++split;
+                gear_model_torques(&m, t_end, t_end, &tin_w, &tout_w);
+                ck_assert_double_eq_tol(ds.u_end[0], tin_w, 1e-12);
+                ck_assert_double_eq_tol(ds.u_end[1], tout_w, 1e-12);
+            }
+        }
+    }
+    ck_assert_int_eq(split, 2); /* the corner at 3.05e-4 s, in each run */
+}
+END_TEST
+
 /* ------------------------------------------------------------------ CLI */
 
 static char DIR_[256];
@@ -674,6 +720,7 @@ int main(void)
     tcase_add_test(core, init_errors_and_large_steps);
     tcase_add_test(core, tick_and_matrices_roundtrip);
     tcase_add_test(core, sine_hold_is_fourth_order);
+    tcase_add_test(core, end_sample_is_the_steps_own);
     suite_add_tcase(s, core);
     tcase_add_checked_fixture(cli, cli_setup, cli_teardown);
     tcase_set_timeout(cli, 300);

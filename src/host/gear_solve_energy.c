@@ -390,8 +390,8 @@ static void event_terms(const gear_model *m, const gear_real *y,
 /* The integrands at a point and its piece: one evaluation of the mesh,
  * or in a known piece (known >= 0) as gear_mesh_force_in_piece (none in
  * the clearance's dead zone). */
-static int point_terms(const gear_model *m, const gear_real *x, int known,
-                       double f[GREG_F])
+static inline int point_terms(const gear_model *m, const gear_real *x,
+                              int known, double f[GREG_F])
 {
     int piece = known;
     const double fm =
@@ -432,15 +432,16 @@ static void nl_flush(nl_run *c)
  * quadrature of its kept substeps, which the hook took (q[2..5]); a change
  * the stepper did not split at (grazing) has them from a redo of the step
  * with the stage quadrature throughout (the state comes out bit for bit
- * the same: the hooks do not touch it). */
-static void nl_change(nl_run *c, const gear_real q0[GEAR_NQ], int p1, int redo)
+ * the same: the hooks do not touch it). The stepper's q is 0 at each
+ * step's start (taken and cleared here), so q holds the step's terms. */
+static void nl_change(nl_run *c, int p1, int redo)
 {
     double d[GREG_F];
     double mark = c->rk.h; /* the mark's integral over the kept substeps */
     int j;
     nl_flush(c);
     acc_close(&c->a);
-    if (redo || c->rk.s.q[0] == q0[0]) {
+    if (redo || !(c->rk.s.q[0] > 0.0 || c->rk.s.q[0] < 0.0)) {
         c->rk = c->before;
         c->rk.model = &c->m_full;
         gear_rk4_step(&c->rk);
@@ -449,7 +450,10 @@ static void nl_change(nl_run *c, const gear_real q0[GEAR_NQ], int p1, int redo)
         mark = 0.0;
     }
     for (j = 0; j < GREG_F; ++j) {
-        d[j] = (double)c->rk.s.q[q_of[j]] - (double)q0[q_of[j]];
+        d[j] = (double)c->rk.s.q[q_of[j]];
+    }
+    for (j = 0; j < GEAR_NQ; ++j) {
+        c->rk.s.q[j] = GEAR_R(0.0);
     }
     d[4] -= mark;
     acc_add(&c->a, d);
@@ -461,10 +465,21 @@ static void nl_change(nl_run *c, const gear_real q0[GEAR_NQ], int p1, int redo)
  * change from there is always split by the stepper (its frozen dead
  * advance overshoots the contact that the unfrozen one reaches), so
  * marked. */
-static void nl_point(nl_run *c, const double f[GREG_F])
+static inline void nl_point(nl_run *c, const double f[GREG_F])
 {
+    const uint64_t at = c->a.open.n + c->n_sum;
     int j;
-    greg_keep(&c->a.open, f, c->a.open.n + c->n_sum);
+    if (at < GREG_P || c->a.works_points) {
+        greg_keep(&c->a.open, f, at);
+    } else {
+        /* past the stretch's head: the ring, the works' channels 0 (their
+         * integrals come from the angles) */
+        double *t = c->a.open.tail[at % GREG_RING];
+        t[0] = f[0];
+        t[1] = f[1];
+        t[2] = f[2];
+        t[3] = f[3];
+    }
     for (j = 0; j < 4; ++j) {
         c->sum[j] += f[j];
     }
@@ -488,23 +503,20 @@ static void nl_step(nl_run *c)
     const gear_time t_end =
         prof ? c->rk.t0 + (gear_time)(c->rk.n + 1u) * (gear_time)c->rk.h : 0.0;
     const int inside = prof && corner > t && corner < t_end;
-    gear_real q0[GEAR_NQ];
     double f[GREG_F];
-    int p1, j, changed;
-    for (j = 0; j < GEAR_NQ; ++j) {
-        q0[j] = c->rk.s.q[j];
-    }
+    int p1, marked, changed;
     if (!dead || inside) {
         c->before = c->rk;
     }
     gear_rk4_step(&c->rk);
+    marked = c->rk.s.q[0] > 0.0 || c->rk.s.q[0] < 0.0; /* q is 0 before */
     p1 = point_terms(&c->m_mark, c->rk.s.x, dead ? c->piece : -1, f);
-    if (c->rk.s.q[0] != q0[0] && dead) {
+    if (marked && dead) {
         p1 = point_terms(&c->m_mark, c->rk.s.x, -1, f);
     }
-    changed = inside || c->rk.s.q[0] != q0[0] || p1 != c->piece;
+    changed = inside || marked || p1 != c->piece;
     if (changed) {
-        nl_change(c, q0, p1, inside);
+        nl_change(c, p1, inside);
     }
     if (prof) {
         if (corner >= 0.0 && corner == t_end && !changed) {
@@ -525,7 +537,7 @@ int gear_solve_rk4_energy(const gear_run *r, gear_row_sink sink, void *ctx,
     nl_run c;
     gear_row row;
     uint64_t k, i;
-    int err;
+    int err, j;
     double f[GREG_F];
     if (r->model.quad == NULL) {
         return gear_solve_rk4(r, sink, ctx, st, msg);
@@ -545,6 +557,9 @@ int gear_solve_rk4_energy(const gear_run *r, gear_row_sink sink, void *ctx,
         return 1;
     }
     acc_init(&c.a, r);
+    for (j = 0; j < GEAR_NQ; ++j) {
+        c.rk.s.q[j] = GEAR_R(0.0); /* nl_change reads a step's terms in q */
+    }
     c.piece = point_terms(&c.m_mark, c.rk.s.x, -1, f);
     if (c.a.works_points) {
         point_works(&c.m_mark, c.rk.s.x, 0.0, 0.0, f);

@@ -16,7 +16,9 @@
  *      contact: the nonlinear mesh and its event steps); and --solver
  *      exact (its terms in closed form), 1 s to a file and the whole
  *      process of the 0.05 s case; and 1 s of PARAMS with Tin_profile a
- *      ramp and a sine (the propagator with time-varying torques).
+ *      ramp and a sine (the propagator with time-varying torques), and
+ *      the backlash case with a sine Tin (the nonlinear mesh with a
+ *      time-varying torque).
  * Usage: output_bench GEARC PARAMS [RUNS [BACKLASH]]
  */
 #define _POSIX_C_SOURCE 200809L
@@ -210,9 +212,11 @@ static void with_summary(const char *what, char **plain, int runs)
     }
 }
 
-/* PARAMS without its Tin and Tout lines, with Tin_profile = tin, at path
- * (the time-varying torques of the --summary lines). 0, or -1. */
-static int profile_params(const char *params, const char *path, const char *tin)
+/* PARAMS without its Tin line (and its Tout line unless keep_tout), with
+ * Tin_profile = tin, at path (the time-varying torques of the --summary
+ * lines). 0, or -1. */
+static int profile_params(const char *params, const char *path, const char *tin,
+                          int keep_tout)
 {
     FILE *in = fopen(params, "r"), *out = fopen(path, "w");
     char line[4096];
@@ -221,7 +225,7 @@ static int profile_params(const char *params, const char *path, const char *tin)
         const char *k = line + strspn(line, " \t");
         const size_t n = strcspn(k, " \t=");
         if (!((n == 3 && strncmp(k, "Tin", 3) == 0) ||
-              (n == 4 && strncmp(k, "Tout", 4) == 0))) {
+              (!keep_tout && n == 4 && strncmp(k, "Tout", 4) == 0))) {
             fputs(line, out);
         }
     }
@@ -248,11 +252,32 @@ static void bench_profiles(char *gearc, const char *params, const char *tmp,
     for (i = 0; i < 2; ++i) {
         char *plain[] = {gearc, "--batch", prof, "--t-end",
                          "1",   "-o",      out,  NULL};
-        if (profile_params(params, prof, tins[i][1]) != 0) {
+        if (profile_params(params, prof, tins[i][1], 0) != 0) {
             break;
         }
         snprintf(what, sizeof what, "1 s to a file, Tin_profile = %s (%s)",
                  tins[i][1], tins[i][0]);
+        with_summary(what, plain, runs);
+    }
+    unlink(prof);
+}
+
+/* --summary on the nonlinear mesh with a time-varying torque: the
+ * backlash case (contact damping) with Tin_profile = sine (its Tin, a
+ * fifth of it, 400 Hz; Tout kept): the works as T(t) w on the points. */
+static void bench_backlash_profile(char *gearc, const char *backlash,
+                                   const char *tmp, char *out, int runs)
+{
+    char prof[96], what[4200];
+    char *plain[] = {gearc,     "--batch", prof,
+                     "--t-end", "0.2",     "--output-dt",
+                     "1e-4",    "--set",   "backlash_damping=contact",
+                     "-o",      out,       NULL};
+    snprintf(prof, sizeof prof, "%s/backlash_sine.params", tmp);
+    if (profile_params(backlash, prof, "sine 5 1 400", 1) == 0) {
+        snprintf(what, sizeof what,
+                 "0.2 s of %s (contact damping), Tin_profile = sine 5 1 400",
+                 backlash);
         with_summary(what, plain, runs);
     }
     unlink(prof);
@@ -340,6 +365,8 @@ int main(int argc, char **argv)
                        "without: %.1f ms / %.1f ms = %.2f (target <= 1.15)\n",
                        backlash, 1e3 * a, 1e3 * b, a / b);
             }
+            bench_backlash_profile(gearc, backlash, tmp, out,
+                                   runs > 7 ? 7 : runs);
         }
     }
     unlink(out);

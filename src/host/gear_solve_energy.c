@@ -45,6 +45,7 @@
 #if GEAR_NQ >= 6
 
 #include "gear_solve_acc.h"
+#include "gear_solve_torque.h"
 
 /* ----------------------------------------------- the integrands */
 
@@ -104,9 +105,6 @@ static void stage_terms(const gear_model *m, const gear_real *y,
 
 /* ------------------------------------------------- the linear model */
 
-/* The points of the linear model (F_d d' = qmb d'^2: the scale holds qmb;
- * the elastic work is exact), with the works at torques of time t on the
- * piece of t_seg. */
 /* The works' integrands at a point of time t (torques on the piece of
  * t_seg) into f[4], f[5]: as works_of; a constant torque needs no
  * evaluation. */
@@ -126,6 +124,8 @@ static void point_works(const gear_model *m, const gear_real *x, gear_time t,
                      (w3 - (double)x[GEAR_X_V2]);
 }
 
+/* A point of the linear model (F_d d' = qmb d'^2: the scale holds qmb;
+ * the elastic work is exact), the works with the torques of t_seg's piece */
 static void linear_point(const gear_model *m, const gear_real *x, gear_time t,
                          gear_time t_seg, double f[GREG_F])
 {
@@ -418,6 +418,7 @@ typedef struct nl_run {
     int piece;      /* of the open stretch */
     int dead_known; /* the dead zone's force needs no evaluation */
     long changes, grazed;
+    point_torque tq[2]; /* Tin, Tout at the points (time-varying torques) */
 } nl_run;
 
 /* Points summed in nl_step into the open stretch. */
@@ -469,16 +470,20 @@ static inline void nl_point(nl_run *c, const double f[GREG_F])
 {
     const uint64_t at = c->a.open.n + c->n_sum;
     int j;
-    if (at < GREG_P || c->a.works_points) {
+    if (at < GREG_P) {
         greg_keep(&c->a.open, f, at);
     } else {
-        /* past the stretch's head: the ring, the works' channels 0 (their
-         * integrals come from the angles) */
+        /* past the stretch's head: the ring (the works' channels stay 0
+         * with constant torques: their integrals come from the angles) */
         double *t = c->a.open.tail[at % GREG_RING];
         t[0] = f[0];
         t[1] = f[1];
         t[2] = f[2];
         t[3] = f[3];
+        if (c->a.works_points) {
+            t[4] = f[4];
+            t[5] = f[5];
+        }
     }
     for (j = 0; j < 4; ++j) {
         c->sum[j] += f[j];
@@ -488,6 +493,21 @@ static inline void nl_point(nl_run *c, const double f[GREG_F])
         c->sum[5] += f[5];
     }
     ++c->n_sum;
+}
+
+/* point_works at t_end (t_seg = t_end), the torques from the trackers */
+static void nl_works(nl_run *c, gear_time t_end, double f[GREG_F])
+{
+    const gear_model *m = &c->m_mark;
+    const gear_real *x = c->rk.s.x;
+    const double w1 = (double)x[GEAR_X_W1];
+    const double w3 = m->rp_over_rg * (w1 - (double)x[GEAR_X_V1]) -
+                      (double)x[GEAR_X_VD] * m->inv_rg;
+    f[4] = point_torque_next(&c->tq[0], t_end) * w1;
+    f[5] = m->tout.kind == GEAR_PROFILE_CONST && m->tout.value == GEAR_R(0.0)
+               ? 0.0
+               : -point_torque_next(&c->tq[1], t_end) *
+                     (w3 - (double)x[GEAR_X_V2]);
 }
 
 /* With time-varying torques a profile corner inside the step (the core
@@ -526,7 +546,7 @@ static void nl_step(nl_run *c)
             nl_flush(c);
             acc_close(&c->a);
         }
-        point_works(&c->m_mark, c->rk.s.x, t_end, t_end, f);
+        nl_works(c, t_end, f);
     }
     nl_point(c, f);
 }
@@ -563,6 +583,8 @@ int gear_solve_rk4_energy(const gear_run *r, gear_row_sink sink, void *ctx,
     c.piece = point_terms(&c.m_mark, c.rk.s.x, -1, f);
     if (c.a.works_points) {
         point_works(&c.m_mark, c.rk.s.x, 0.0, 0.0, f);
+        point_torque_init(&c.tq[0], &r->model.tin, r->h);
+        point_torque_init(&c.tq[1], &r->model.tout, r->h);
     }
     greg_point(&c.a.open, f);
     for (k = 0; k < r->n_rows; ++k) {

@@ -18,7 +18,9 @@
  *      process of the 0.05 s case; and 1 s of PARAMS with Tin_profile a
  *      ramp and a sine (the propagator with time-varying torques; and
  *      --solver exact, its terms in closed form step by step); --solver
- *      arkode, 1 s of PARAMS (the terms at ARKode's own stages).
+ *      arkode, 1 s of PARAMS (the terms at ARKode's own stages); the
+ *      backlash case with a sine Tin (the nonlinear mesh with a
+ *      time-varying torque).
  * Usage: output_bench GEARC PARAMS [RUNS [BACKLASH]]
  */
 #define _POSIX_C_SOURCE 200809L
@@ -212,9 +214,11 @@ static void with_summary(const char *what, char **plain, int runs)
     }
 }
 
-/* PARAMS without its Tin and Tout lines, with Tin_profile = tin, at path
- * (the time-varying torques of the --summary lines). 0, or -1. */
-static int profile_params(const char *params, const char *path, const char *tin)
+/* PARAMS without its Tin line (and its Tout line unless keep_tout), with
+ * Tin_profile = tin, at path (the time-varying torques of the --summary
+ * lines). 0, or -1. */
+static int profile_params(const char *params, const char *path, const char *tin,
+                          int keep_tout)
 {
     FILE *in = fopen(params, "r"), *out = fopen(path, "w");
     char line[4096];
@@ -223,7 +227,7 @@ static int profile_params(const char *params, const char *path, const char *tin)
         const char *k = line + strspn(line, " \t");
         const size_t n = strcspn(k, " \t=");
         if (!((n == 3 && strncmp(k, "Tin", 3) == 0) ||
-              (n == 4 && strncmp(k, "Tout", 4) == 0))) {
+              (!keep_tout && n == 4 && strncmp(k, "Tout", 4) == 0))) {
             fputs(line, out);
         }
     }
@@ -250,7 +254,7 @@ static void bench_profiles(char *gearc, const char *params, const char *tmp,
     for (i = 0; i < 2; ++i) {
         char *plain[] = {gearc, "--batch", prof, "--t-end",
                          "1",   "-o",      out,  NULL};
-        if (profile_params(params, prof, tins[i][1]) != 0) {
+        if (profile_params(params, prof, tins[i][1], 0) != 0) {
             break;
         }
         snprintf(what, sizeof what, "1 s to a file, Tin_profile = %s (%s)",
@@ -269,10 +273,31 @@ static void bench_profiles(char *gearc, const char *params, const char *tmp,
     unlink(prof);
 }
 
+/* --summary on the nonlinear mesh with a time-varying torque: the
+ * backlash case (contact damping) with Tin_profile = sine (its Tin, a
+ * fifth of it, 400 Hz; Tout kept): the works as T(t) w on the points. */
+static void bench_backlash_profile(char *gearc, const char *backlash,
+                                   const char *tmp, char *out, int runs)
+{
+    char prof[96], what[4200];
+    char *plain[] = {gearc,     "--batch", prof,
+                     "--t-end", "0.2",     "--output-dt",
+                     "1e-4",    "--set",   "backlash_damping=contact",
+                     "-o",      out,       NULL};
+    snprintf(prof, sizeof prof, "%s/backlash_sine.params", tmp);
+    if (profile_params(backlash, prof, "sine 5 1 400", 1) == 0) {
+        snprintf(what, sizeof what,
+                 "0.2 s of %s (contact damping), Tin_profile = sine 5 1 400",
+                 backlash);
+        with_summary(what, plain, runs);
+    }
+    unlink(prof);
+}
+
 /* --summary on the rattling backlash case (BACKLASH, or backlash_ks.params
  * next to PARAMS), contact damping: rk4 (the event steps) and arkode. */
 static void bench_backlash(char *gearc, const char *params, const char *given,
-                           char *out, int runs)
+                           const char *tmp, char *out, int runs)
 {
     double a, b;
     {
@@ -299,6 +324,7 @@ static void bench_backlash(char *gearc, const char *params, const char *given,
                        "without: %.1f ms / %.1f ms = %.2f (target <= 1.15)\n",
                        backlash, 1e3 * a, 1e3 * b, a / b);
             }
+            bench_backlash_profile(gearc, backlash, tmp, out, runs);
             {
                 /* at the file's rows (1e-6 s): at 1e-4 s ARKode fails
                  * (ARK_ERR_FAILURE at 0.089 s, with or without --summary) */
@@ -388,7 +414,7 @@ int main(int argc, char **argv)
                      runs > 7 ? 7 : runs);
     }
     bench_profiles(gearc, params, tmp, out, runs > 7 ? 7 : runs);
-    bench_backlash(gearc, params, argc > 4 ? argv[4] : NULL, out,
+    bench_backlash(gearc, params, argc > 4 ? argv[4] : NULL, tmp, out,
                    runs > 7 ? 7 : runs);
     unlink(out);
     rmdir(tmp);

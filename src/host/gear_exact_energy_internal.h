@@ -64,10 +64,11 @@ typedef struct ex_model {
     const gear_model *m;
     const exact_energy *e;
     double Ainv[GEAR_EX_NZ][GEAR_EX_NZ]; /* the block's A^-1 */
-    double Bz[GEAR_EX_NZ][3]; /* the block's input columns (Tin, Tout, 1) */
-    double k[3];              /* w1 = r + k.(v1, vd, v2) */
-    double rr[3];             /* r' = rr . u */
-    double c4[3];             /* w4 = R w1 + c4 . v */
+    double Bz[GEAR_EX_NZ][3];   /* the block's input columns (Tin, Tout, 1) */
+    double G[3][GEAR_EX_NZ][3]; /* A^-(k+1) B_z: the particular solutions */
+    double k[3];                /* w1 = r + k.(v1, vd, v2) */
+    double rr[3];               /* r' = rr . u */
+    double c4[3];               /* w4 = R w1 + c4 . v */
     double R;
     int sine; /* a sine profile: the midpoint sample (profile_step) */
     double Pu[3][GEAR_EX_NZ][GEAR_EX_NZ]; /* the P_i on w itself */

@@ -24,6 +24,19 @@
 
 #define NZ GEAR_EX_NZ
 
+/* tq[n] = S^(n+1) / (n+1), n < count (<= 7): no division */
+static void powers_over(double S, double *tq, int count)
+{
+    static const double inv[7] = {1.0, 0.5,       1.0 / 3.0, 0.25,
+                                  0.2, 1.0 / 6.0, 1.0 / 7.0};
+    double p = S;
+    int n;
+    for (n = 0; n < count; ++n) {
+        tq[n] = p * inv[n];
+        p *= S;
+    }
+}
+
 /* w^T P w */
 static double qform(const double *P, const double *w)
 {
@@ -77,33 +90,35 @@ static double step_piece(ex_model *x, const ex_moments *mo, const double z0[NZ],
                          gear_time t, gear_real len)
 {
     const double tau = mo->tau;
-    double a[3], b[3], c[3], g[3][NZ], p[3][NZ], w0[NZ], wt[NZ], M[3][NZ];
+    double a[3], b[3], c[3], p[3][NZ], w0[NZ], wt[NZ], M[3][NZ];
     double tq[7], v[NZ], rpoly[4], rates_int[2][3];
     int i, j, l;
     piece_inputs(x, t, len, a, b, c);
+    /* p2 = -A^-1 g2, p1 = A^-1 (2 p2 - g1), p0 = A^-1 (p1 - g0), g = B_z u:
+     * with G_k = A^-(k+1) B_z */
     for (i = 0; i < NZ; ++i) {
-        g[0][i] = x->Bz[i][0] * a[0] + x->Bz[i][1] * a[1] + x->Bz[i][2];
-        g[1][i] = x->Bz[i][0] * b[0] + x->Bz[i][1] * b[1];
-        g[2][i] = x->Bz[i][0] * c[0] + x->Bz[i][1] * c[1];
+        const double *G0 = x->G[0][i], *G1 = x->G[1][i], *G2 = x->G[2][i];
+        const double c1 = G0[0] * c[0] + G0[1] * c[1];
+        const double c2 = G1[0] * c[0] + G1[1] * c[1];
+        const double c3 = G2[0] * c[0] + G2[1] * c[1];
+        const double b1 = G0[0] * b[0] + G0[1] * b[1];
+        const double b2 = G1[0] * b[0] + G1[1] * b[1];
+        const double a1 = G0[0] * a[0] + G0[1] * a[1] + G0[2];
+        p[2][i] = -c1;
+        p[1][i] = -2.0 * c2 - b1;
+        p[0][i] = (-2.0 * c3 - b2) - a1;
     }
-    /* p2 = -A^-1 g2, p1 = A^-1 (2 p2 - g1), p0 = A^-1 (p1 - g0) */
-    for (i = 0; i < NZ; ++i) {
-        v[i] = -g[2][i];
-    }
-    gear_ex_mat_vec(&x->Ainv[0][0], v, p[2]);
-    for (i = 0; i < NZ; ++i) {
-        v[i] = 2.0 * p[2][i] - g[1][i];
-    }
-    gear_ex_mat_vec(&x->Ainv[0][0], v, p[1]);
-    for (i = 0; i < NZ; ++i) {
-        v[i] = p[1][i] - g[0][i];
-    }
-    gear_ex_mat_vec(&x->Ainv[0][0], v, p[0]);
     for (i = 0; i < NZ; ++i) {
         w0[i] = z0[i] - p[0][i];
     }
-    for (l = 0; l < 3; ++l) {
-        gear_ex_mat_vec(&mo->N[l][0][0], w0, M[l]);
+    for (l = 0; l < 3; ++l) { /* the moments' rates rows only */
+        for (j = 3; j < NZ; ++j) {
+            double m = 0.0;
+            for (i = 0; i < NZ; ++i) {
+                m += mo->N[l][j][i] * w0[i];
+            }
+            M[l][j] = m;
+        }
     }
     if (z1 == NULL) {
         gear_ex_mat_vec(&mo->E[0][0], w0, z_end);
@@ -115,10 +130,7 @@ static double step_piece(ex_model *x, const ex_moments *mo, const double z0[NZ],
     for (i = 0; i < NZ; ++i) {
         wt[i] = z1[i] - (p[0][i] + tau * (p[1][i] + tau * p[2][i]));
     }
-    tq[0] = tau;
-    for (i = 1; i < 7; ++i) {
-        tq[i] = tq[i - 1] * tau * (double)i / (double)(i + 1);
-    }
+    powers_over(tau, tq, 7);
     /* the dissipations: int v_i^2 for v1, vd, v2 */
     for (j = 0; j < 3; ++j) {
         const int zi = 3 + j;
@@ -267,11 +279,14 @@ static void ramp_terms(const ex_model *x, double S, const double z[NZ],
         w[i] = z[i] - (pc->p0[i] + pc->p1[i] * S);
         dw[i] = w[i] - pc->wa[i];
     }
-    gear_ex_mat_vec(&x->Ainv[0][0], dw, iw); /* int w = A^-1 [w] */
-    tq[0] = S;
-    for (i = 1; i < 4; ++i) {
-        tq[i] = tq[i - 1] * S * (double)i / (double)(i + 1);
+    for (j = 0; j < 3; ++j) { /* int w_s = (A^-1 [w])_s: the twists' rows */
+        double a = 0.0;
+        for (i = 0; i < NZ; ++i) {
+            a += x->Ainv[j][i] * dw[i];
+        }
+        iw[j] = a;
     }
+    powers_over(S, tq, 4);
     for (j = 0; j < 3; ++j) {
         const double pv = pc->p0[3 + j];
         d[j] = (pc->qa[j] - qform(&x->Pu[j][0][0], w)) + 2.0 * pv * dw[j] +

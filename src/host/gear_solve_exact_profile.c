@@ -224,6 +224,19 @@ int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
     if (invert(Az, x->Ainv) != 0) {
         return -1;
     }
+    for (i = 0; i < 3; ++i) { /* G_i = A^-1 G_(i-1), G_-1 = B_z */
+        for (j = 0; j < NZ; ++j) {
+            int l, c;
+            for (c = 0; c < 3; ++c) {
+                double s = 0.0;
+                for (l = 0; l < NZ; ++l) {
+                    s += x->Ainv[j][l] *
+                         (i == 0 ? x->Bz[l][c] : x->G[i - 1][l][c]);
+                }
+                x->G[i][j][c] = s;
+            }
+        }
+    }
     /* k from the twists' columns: A_w1,s = k^T A_v,s (Cramer) */
     for (i = 0; i < 3; ++i) {
         for (j = 0; j < 3; ++j) {

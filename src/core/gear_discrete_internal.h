@@ -21,6 +21,10 @@ void gear_expm_minus_identity(double *M, int n, int nr, double *T, double *U,
  * stored). */
 void gear_balance(double *M, double *d, int n, int nr);
 
+/* ||M||_1 of an n x n matrix whose rows from nr on are zero (nr rows stored,
+ * row-major with row stride ld; nr = n: a full matrix). */
+double gear_norm1(const double *M, int n, int nr, int ld);
+
 /* The momentum identities' gains (gear_discrete.h): w1 = L/J + k.(v1, vd,
  * v2), th1 = Th/J + k.(s1, d, s2). */
 void gear_discrete_k(const gear_params *p, double k[3]);

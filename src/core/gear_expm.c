@@ -18,16 +18,14 @@ static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
 
 /* ------------------------------------------------ dense double helpers */
 
-/* ||M||_1 of an n x n matrix whose rows from nr on are zero (nr x n
- * stored, row-major; nr = n: a full matrix). */
-static double norm1(const double *M, int n, int nr)
+double gear_norm1(const double *M, int n, int nr, int ld)
 {
     double best = 0.0;
     int i, j;
     for (j = 0; j < n; ++j) {
         double s = 0.0;
         for (i = 0; i < nr; ++i) {
-            s += fabs(M[i * n + j]);
+            s += fabs(M[i * ld + j]);
         }
         best = s > best ? s : best;
     }
@@ -96,7 +94,7 @@ void gear_expm_minus_identity(double *M, int n, int nr, double *T, double *U,
     gear_zero(T, m);
     gear_zero(U, m);
     gear_balance(M, d, n, nr);
-    nrm = norm1(M, n, nr);
+    nrm = gear_norm1(M, n, nr, n);
     while (nrm > 1.0 && s < 1000) {
         nrm *= 0.5;
         ++s;

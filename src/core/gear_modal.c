@@ -354,21 +354,6 @@ static GEAR_NOINLINE int invert(const double *V, double *W, double *T)
     return 0;
 }
 
-/* ||M||_1 of an N x N matrix with row stride ld. */
-static double norm1(const double *M, int ld)
-{
-    double best = 0.0;
-    int i, j;
-    for (j = 0; j < N; ++j) {
-        double s = 0.0;
-        for (i = 0; i < N; ++i) {
-            s += fabs(M[i * ld + j]);
-        }
-        best = s > best ? s : best;
-    }
-    return best;
-}
-
 /* H = F X (F with row stride LD, X and H N x N). */
 static GEAR_NOINLINE void mul_f(const double *F, const double *X, double *H)
 {
@@ -413,7 +398,7 @@ static GEAR_NOINLINE int blocks(const double *F, const double *V, double *H,
             }
         }
     }
-    return worst <= OFF_BLOCK_TOL * norm1(F, LD) ? 0 : -1;
+    return worst <= OFF_BLOCK_TOL * gear_norm1(F, N, N, LD) ? 0 : -1;
 }
 
 /* The planes of F's three quadratic factors as V's orthonormal column
@@ -507,7 +492,7 @@ int gear_modal_compute(double *E, const double k[3], double h,
     gear_zero_bytes(mo, sizeof *mo);
     gear_balance(E, d, GEAR_NZA, N); /* F <- D^-1 F D, G0 <- D^-1 G0 */
     if (planes(F, V, H, Bd) != 0 || invert(V, W, H) != 0 ||
-        !(norm1(V, N) * norm1(W, LD) <= COND_MAX)) {
+        !(gear_norm1(V, N, N, N) * gear_norm1(W, N, N, LD) <= COND_MAX)) {
         return -1;
     }
     for (j = 0; j < N; ++j) {

@@ -34,6 +34,9 @@
 #include "test_gearc_run.h"
 #include "test_util.h"
 
+/* arkode (rtol 1e-8) against the event-split rk4 on the backlash case */
+#define ARK_RK4_CONTACT_TOL 1e-6
+
 /* ------------------------------------------------------------ helpers */
 
 static int collect(void *ctx, const gear_row *row)
@@ -262,6 +265,114 @@ START_TEST(stiff_mesh_implicit_is_cheap)
 }
 END_TEST
 
+/* --------------------------------------- the mesh's contact changes */
+
+/* Rows of any length (the backlash runs have more than ref_table holds). */
+typedef struct big_rows {
+    size_t n, cap;
+    double (*x)[9]; /* t, theta1..4, omega1..4 */
+} big_rows;
+
+static int big_collect(void *ctx, const gear_row *row)
+{
+    big_rows *b = (big_rows *)ctx;
+    int j;
+    if (b->n == b->cap) {
+        const size_t cap = b->cap ? 2 * b->cap : 4096;
+        double(*x)[9] = realloc(b->x, cap * sizeof *x);
+        if (x == NULL) {
+            return -1;
+        }
+        b->x = x;
+        b->cap = cap;
+    }
+    b->x[b->n][0] = row->t;
+    for (j = 0; j < 4; ++j) {
+        b->x[b->n][1 + j] = row->theta[j];
+        b->x[b->n][5 + j] = row->omega[j];
+    }
+    ++b->n;
+    return 0;
+}
+
+/* The normalised difference of two runs (as nerr); +inf if the grids
+ * differ. */
+static double big_nerr(const big_rows *x, const big_rows *ref)
+{
+    double err[8] = {0}, mag[8] = {0}, worst = 0.0;
+    size_t k;
+    int j;
+    if (x->n != ref->n || ref->n == 0) {
+        return INFINITY;
+    }
+    for (k = 0; k < ref->n; ++k) {
+        if (!(x->x[k][0] == ref->x[k][0])) {
+            return INFINITY;
+        }
+        for (j = 0; j < 8; ++j) {
+            err[j] = fmax(err[j], fabs(x->x[k][1 + j] - ref->x[k][1 + j]));
+            mag[j] = fmax(mag[j], fabs(ref->x[k][1 + j]));
+        }
+    }
+    for (j = 0; j < 8; ++j) {
+        worst = fmax(worst, mag[j] > 0.0 ? err[j] / mag[j] : err[j]);
+    }
+    return worst;
+}
+
+/* examples/backlash_ks.params with overrides, solved by `solver`. */
+static int ks_run(gear_solver_fn solver, const char *const *set, size_t n_set,
+                  big_rows *out, gear_stats *st, char *msg)
+{
+    char path[512];
+    gear_case c;
+    gear_run r;
+    int rc;
+    snprintf(path, sizeof path, "%s/examples/backlash_ks.params",
+             GEAR_SOURCE_DIR);
+    memset(st, 0, sizeof *st);
+    out->n = 0;
+    msg[0] = '\0';
+    rc = gear_case_load(&c, path, set, n_set, msg);
+    if (rc == 0) {
+        rc = gear_run_prepare(&r, &c, msg);
+    }
+    if (rc == 0) {
+        rc = solver(&r, big_collect, out, st, msg);
+    }
+    gear_case_free(&c);
+    return rc;
+}
+
+/* Issue 18's reproducer: the rattling backlash case with the mesh damped in
+ * contact only, 0.2 s at rows of 1e-4 s. The damping force jumps at every
+ * contact change; ARKode stepping across them failed (ARK_ERR_FAILURE at
+ * t = 0.089106214 s). It runs now, and agrees with the core's event-split
+ * RK4 (its own steps, 2.2e-7 s, split at the located changes). */
+START_TEST(backlash_contact_damping_runs)
+{
+    static const char *const set[] = {"t_end=0.2", "output_dt=1e-4",
+                                      "backlash_damping=contact"};
+    char msg[GEAR_CASE_MSG];
+    gear_stats st_rk4, st_ark;
+    big_rows a = {0, 0, NULL}, b = {0, 0, NULL};
+    double e;
+    ck_assert_msg(ks_run(gear_solve_rk4, set, 3, &a, &st_rk4, msg) == 0, "%s",
+                  msg);
+    ck_assert_msg(ks_run(gear_solve_arkode, set, 3, &b, &st_ark, msg) == 0,
+                  "%s", msg);
+    ck_assert_uint_eq(a.n, 2001);
+    e = big_nerr(&b, &a);
+    printf("arkode vs event-split rk4, backlash_ks contact damping 0.2 s: "
+           "normalised difference %.3e (%ld steps, %ld RHS, %ld error-test "
+           "failures)\n",
+           e, st_ark.steps, st_ark.rhs_evals, st_ark.err_fails);
+    ck_assert_msg(e <= ARK_RK4_CONTACT_TOL, "%.3e", e);
+    free(a.x);
+    free(b.x);
+}
+END_TEST
+
 /* ------------------------------------------------------- gearc end to end */
 
 static char dir[256];
@@ -426,6 +537,7 @@ static Suite *offline_suite(void)
     tcase_add_test(tc, arkode_rk4_matches_core_rk4_long_fast);
     tcase_add_test(tc, corners_off_grid);
     tcase_add_test(tc, stiff_mesh_implicit_is_cheap);
+    tcase_add_test(tc, backlash_contact_damping_runs);
     suite_add_tcase(s, tc);
     tcase_add_checked_fixture(cli, setup, teardown);
     tcase_set_timeout(cli, 300);

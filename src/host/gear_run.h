@@ -31,7 +31,7 @@ typedef int (*gear_row_sink)(void *ctx, const gear_row *row);
 /* Counters a solver reports for --summary (0 when not applicable). */
 typedef struct gear_stats {
     long steps, rhs_evals, err_fails, newton_iters, lin_solves;
-    char desc[160]; /* e.g. "rk4, h = 1.69e-06 s (59 per output)" */
+    char desc[224]; /* e.g. "rk4, h = 1.69e-06 s (59 per output)" */
 } gear_stats;
 
 typedef struct gear_run {

@@ -59,7 +59,7 @@ foreach(_t arkode nvecserial sunlinsoldense sunmatrixdense)
 endforeach()
 
 add_library(gear_offline STATIC gear_arkode.c gear_arkode_setup.c
-  gear_arkode_energy.c)
+  gear_arkode_energy.c gear_arkode_events.c)
 target_include_directories(gear_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gear_offline PRIVATE ${GEARC_C_FLAGS})
 target_compile_definitions(gear_offline PUBLIC GEARC_HAVE_SUNDIALS)

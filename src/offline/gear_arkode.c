@@ -33,13 +33,17 @@ static void read_counters(const ark_solver *a, long c[C_N])
 }
 
 /* Reset at (t, y) for the next interval, keeping the counters' sums and,
- * for the adaptive solvers, the step ARKode would try next as the first. */
-static int reset_at(ark_solver *a, double t, char *msg)
+ * for the adaptive solvers, h0 or else the step ARKode would try next as
+ * the first. */
+int gear_ark_reset(ark_solver *a, double t, double h0, char *msg)
 {
     long before[C_N], after[C_N];
     int i;
     read_counters(a, before);
-    if (a->kind != ARK_KIND_RK4) {
+    if (a->kind != ARK_KIND_RK4 && h0 > 0.0) {
+        ARK_CHECK(a, "SetInitStep",
+                  GEAR_ARK(a->stepper, SetInitStep)(a->mem, h0), t, msg);
+    } else if (a->kind != ARK_KIND_RK4) {
         sunrealtype hnext = 0.0;
         if (GEAR_ARK(a->stepper, GetCurrentStep)(a->mem, &hnext) >= 0 &&
             hnext > 0.0) {
@@ -158,7 +162,7 @@ static int integrate_adaptive(ark_solver *a, const gear_run *r,
         }
         if (moved) {
             gear_ark_fold(a);
-            if (reset_at(a, t, msg) != 0) {
+            if (gear_ark_reset(a, t, 0.0, msg) != 0) {
                 return 1;
             }
         }
@@ -175,7 +179,13 @@ static int integrate_adaptive(ark_solver *a, const gear_run *r,
                 ARK_CHECK(a, "SetStopTime",
                           GEAR_ARK(a->stepper, SetStopTime)(a->mem, target), t,
                           msg);
-                if (a->en.on) {
+                if (a->ev.on) {
+                    double te = t;
+                    if (gear_ark_events_advance(a, target, tiny, &te, msg) !=
+                        0) {
+                        return 1;
+                    }
+                } else if (a->en.on) {
                     if (evolve_steps(a, target, &tret, msg) != 0) {
                         return 1;
                     }
@@ -224,7 +234,7 @@ static int rk4_piece(ark_solver *a, double t_from, double hs, int restart,
                       GEAR_ARK(a->stepper, SetFixedStep)(a->mem, hs), t_from,
                       msg);
         }
-        if (reset_at(a, t_from, msg) != 0) {
+        if (gear_ark_reset(a, t_from, 0.0, msg) != 0) {
             return 1;
         }
     } else if (!(hs == *h_cur)) {
@@ -343,6 +353,9 @@ static int solve(const gear_run *r, ark_kind kind, const char *name,
     a.atol = r->c->atol > 0.0 ? r->c->atol : GEAR_ARKODE_ATOL;
     describe(&a, r, st);
     rc = gear_ark_setup(&a, r, msg);
+    if (rc == 0 && kind != ARK_KIND_RK4) {
+        rc = gear_ark_events_init(&a, msg);
+    }
     if (rc == 0) {
         gear_ark_energy_init(&a);
         rc = kind == ARK_KIND_RK4 ? integrate_fixed(&a, r, sink, ctx, msg)
@@ -356,6 +369,12 @@ static int solve(const gear_run *r, ark_kind kind, const char *name,
         st->newton_iters = a.acc[C_NNI] + c[C_NNI];
         /* a direct solver does one linear solve per Newton iteration */
         st->lin_solves = st->newton_iters;
+        if (a.ev.on) {
+            const size_t len = strlen(st->desc);
+            snprintf(st->desc + len, sizeof st->desc - len,
+                     "; restarted at %ld mesh piece changes%s", a.ev.roots,
+                     a.ev.guards > 0 ? " and at step ends" : "");
+        }
     }
     gear_ark_teardown(&a);
     return rc;

@@ -39,6 +39,29 @@ typedef struct ark_energy {
     long steps_interval; /* steps since the last stop (max-steps check) */
 } ark_energy;
 
+/* The mesh's piece changes (arkode, arkode-implicit; a mesh with a
+ * clearance, square-wave stiffness or a crack: gear_mesh_coef.events;
+ * gear_arkode_events.c). The RHS is the model with its piece frozen (the
+ * core's event stepper's frozen model: each piece's force law, smooth, and
+ * continued across its boundaries), ARKode's root finding watches the
+ * piece's boundaries (the core's gear_mesh_indicators, each times its sign
+ * inside the piece: a root is leaving it), and at a root the step that
+ * found it is taken again from its start to the root, the piece switched
+ * there and ARKode reset: no step has stages of two pieces. */
+typedef struct ark_events {
+    int on;
+    int muted; /* the root functions held positive (the step redone) */
+    int n_g;   /* root functions handed to ARKode */
+    int idx[GEAR_MESH_N_INDICATORS];  /* the indicator of each */
+    int sign[GEAR_MESH_N_INDICATORS]; /* by indicator: its sign in the piece */
+    int piece;                        /* the frozen piece (GEAR_PIECE_*) */
+    int outside;                      /* at t_g a root function was negative */
+    double t_g; /* the last time the root functions were evaluated */
+    double t_n; /* the start of ARKode's last step */
+    double y_n[GEAR_NX];
+    long roots, guards; /* piece changes at roots; found at a step's end */
+} ark_events;
+
 /* user_data of the RHS: the model and the time that picks the torque
  * profiles' pieces for the current interval between corners. */
 typedef struct seg_data {
@@ -49,6 +72,7 @@ typedef struct seg_data {
                                    the mesh phase (gear_mesh) reads theta1 */
     double J[GEAR_NX][GEAR_NX]; /* arkode-implicit: the constant Jacobian */
     ark_energy *en;             /* --summary: recording (else NULL) */
+    ark_events *ev;             /* piece changes watched (else NULL) */
 } seg_data;
 
 /* The input shaft's angle and rate at the last stop, in the core's
@@ -77,6 +101,8 @@ typedef struct ark_solver {
     long acc[C_N];
     long max_steps; /* ARKode's limit per Evolve call (set_max_steps) */
     ark_energy en;
+    ark_events ev;
+    gear_model mf; /* ev.on: the run's model, its mesh piece frozen */
 } ark_solver;
 
 /* msg (GEAR_CASE_MSG bytes) = "NAME: ARKode CALL failed with FLAG at t",
@@ -108,6 +134,18 @@ void gear_ark_fold(ark_solver *a);
  * theta1 as the core keeps it): 1, or 0 when it is not finite or out of
  * the core's range. */
 int gear_ark_current_state(const ark_solver *a, gear_state *s);
+
+/* ARKode reset at (t, a->y), its counters kept; h0 > 0: the first step
+ * tried, else the step ARKode would have tried next (gear_arkode.c). */
+int gear_ark_reset(ark_solver *a, double t, double h0, char *msg);
+
+/* gear_arkode_events.c: set up (after gear_ark_setup; a->ev.on when the
+ * model's mesh switches piece and the kind is adaptive), and the run from
+ * ARKode's current point t to target (the caller's stop time), one step an
+ * Evolve call, restarting at every piece change; on return *t = target. */
+int gear_ark_events_init(ark_solver *a, char *msg);
+int gear_ark_events_advance(ark_solver *a, double target, double tiny,
+                            double *t, char *msg);
 
 /* gear_arkode_energy.c: the terms' capture for a (arkode, the model's
  * quad attached: on); at a (re)start from a's current y at t; after an

@@ -34,8 +34,9 @@
 #include "test_gearc_run.h"
 #include "test_util.h"
 
-/* arkode (rtol 1e-8) against the event-split rk4 on the backlash case */
-#define ARK_RK4_CONTACT_TOL 1e-6
+/* arkode (default rtol 1e-8) against the event-split rk4 on the backlash
+ * case with contact-only damping (measured 1.1e-10, SUNDIALS 6.4) */
+#define ARK_RK4_CONTACT_TOL 1e-9
 
 /* ------------------------------------------------------------ helpers */
 
@@ -55,36 +56,63 @@ static int collect(void *ctx, const gear_row *row)
     return 0;
 }
 
-/* Run `solver` on tests/data/<name>.params with overrides; 0 on success
- * (msg holds the failure otherwise). */
-static int run(const char *name, gear_solver_fn solver, const char *const *set,
-               size_t n_set, ref_table *out, gear_stats *st, char *msg)
+/* Run `solver` on the parameter file path with overrides, rows to sink;
+ * 0 on success (msg holds the failure otherwise). */
+static int run_file(const char *path, gear_solver_fn solver,
+                    const char *const *set, size_t n_set, gear_row_sink sink,
+                    void *ctx, gear_stats *st, char *msg)
 {
-    char path[512];
     gear_case c;
     gear_run r;
     int rc;
-    snprintf(path, sizeof path, "%s/%s.params", GEAR_TEST_DATA, name);
     memset(st, 0, sizeof *st);
-    out->n = 0;
     msg[0] = '\0';
     rc = gear_case_load(&c, path, set, n_set, msg);
     if (rc == 0) {
         rc = gear_run_prepare(&r, &c, msg);
     }
     if (rc == 0) {
-        rc = solver(&r, collect, out, st, msg);
+        rc = solver(&r, sink, ctx, st, msg);
     }
     gear_case_free(&c);
     return rc;
 }
 
-/* The normalised error of the reference README; +inf if the grids differ. */
-static double nerr(const ref_table *x, const ref_table *ref)
+/* Run `solver` on tests/data/<name>.params with overrides. */
+static int run(const char *name, gear_solver_fn solver, const char *const *set,
+               size_t n_set, ref_table *out, gear_stats *st, char *msg)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.params", GEAR_TEST_DATA, name);
+    out->n = 0;
+    return run_file(path, solver, set, n_set, collect, out, st, msg);
+}
+
+/* The largest over the 8 state columns of max |a - b| / max |b| over n
+ * rows (row k's columns at a + k stride). */
+static double nerr_cols(size_t n, const double *a, const double *b,
+                        size_t stride)
 {
     double err[8] = {0}, mag[8] = {0}, worst = 0.0;
     size_t k;
     int j;
+    for (k = 0; k < n; ++k) {
+        for (j = 0; j < 8; ++j) {
+            err[j] = fmax(err[j], fabs(a[k * stride + (size_t)j] -
+                                       b[k * stride + (size_t)j]));
+            mag[j] = fmax(mag[j], fabs(b[k * stride + (size_t)j]));
+        }
+    }
+    for (j = 0; j < 8; ++j) {
+        worst = fmax(worst, mag[j] > 0.0 ? err[j] / mag[j] : err[j]);
+    }
+    return worst;
+}
+
+/* The normalised error of the reference README; +inf if the grids differ. */
+static double nerr(const ref_table *x, const ref_table *ref)
+{
+    size_t k;
     if (x->n != ref->n || ref->n == 0) {
         return INFINITY;
     }
@@ -92,15 +120,8 @@ static double nerr(const ref_table *x, const ref_table *ref)
         if (fabs(x->t[k] - ref->t[k]) > 1e-12) {
             return INFINITY;
         }
-        for (j = 0; j < 8; ++j) {
-            err[j] = fmax(err[j], fabs(x->x[k][j] - ref->x[k][j]));
-            mag[j] = fmax(mag[j], fabs(ref->x[k][j]));
-        }
     }
-    for (j = 0; j < 8; ++j) {
-        worst = fmax(worst, mag[j] > 0.0 ? err[j] / mag[j] : err[j]);
-    }
-    return worst;
+    return nerr_cols(ref->n, &x->x[0][0], &ref->x[0][0], 8);
 }
 
 static ref_table ref, got, other; /* large: static */
@@ -299,9 +320,7 @@ static int big_collect(void *ctx, const gear_row *row)
  * differ. */
 static double big_nerr(const big_rows *x, const big_rows *ref)
 {
-    double err[8] = {0}, mag[8] = {0}, worst = 0.0;
     size_t k;
-    int j;
     if (x->n != ref->n || ref->n == 0) {
         return INFINITY;
     }
@@ -309,15 +328,8 @@ static double big_nerr(const big_rows *x, const big_rows *ref)
         if (!(x->x[k][0] == ref->x[k][0])) {
             return INFINITY;
         }
-        for (j = 0; j < 8; ++j) {
-            err[j] = fmax(err[j], fabs(x->x[k][1 + j] - ref->x[k][1 + j]));
-            mag[j] = fmax(mag[j], fabs(ref->x[k][1 + j]));
-        }
     }
-    for (j = 0; j < 8; ++j) {
-        worst = fmax(worst, mag[j] > 0.0 ? err[j] / mag[j] : err[j]);
-    }
-    return worst;
+    return nerr_cols(ref->n, &x->x[0][1], &ref->x[0][1], 9);
 }
 
 /* examples/backlash_ks.params with overrides, solved by `solver`. */
@@ -325,51 +337,74 @@ static int ks_run(gear_solver_fn solver, const char *const *set, size_t n_set,
                   big_rows *out, gear_stats *st, char *msg)
 {
     char path[512];
-    gear_case c;
-    gear_run r;
-    int rc;
     snprintf(path, sizeof path, "%s/examples/backlash_ks.params",
              GEAR_SOURCE_DIR);
-    memset(st, 0, sizeof *st);
     out->n = 0;
-    msg[0] = '\0';
-    rc = gear_case_load(&c, path, set, n_set, msg);
-    if (rc == 0) {
-        rc = gear_run_prepare(&r, &c, msg);
-    }
-    if (rc == 0) {
-        rc = solver(&r, big_collect, out, st, msg);
-    }
-    gear_case_free(&c);
-    return rc;
+    return run_file(path, solver, set, n_set, big_collect, out, st, msg);
+}
+
+/* rk4 on set[0 .. n_rk4-1] and arkode on set[0 .. n_ark-1] (rk4 may take
+ * a step of its own at the end): their normalised difference, the rows
+ * counted, arkode's counters in *st. */
+static double ks_pair(const char *const *set, size_t n_rk4, size_t n_ark,
+                      size_t *rows, gear_stats *st)
+{
+    char msg[GEAR_CASE_MSG];
+    gear_stats st_rk4;
+    big_rows a = {0, 0, NULL}, b = {0, 0, NULL};
+    double e;
+    ck_assert_msg(ks_run(gear_solve_rk4, set, n_rk4, &a, &st_rk4, msg) == 0,
+                  "%s", msg);
+    ck_assert_msg(ks_run(gear_solve_arkode, set, n_ark, &b, st, msg) == 0, "%s",
+                  msg);
+    e = big_nerr(&b, &a);
+    *rows = a.n;
+    free(a.x);
+    free(b.x);
+    return e;
 }
 
 /* Issue 18's reproducer: the rattling backlash case with the mesh damped in
  * contact only, 0.2 s at rows of 1e-4 s. The damping force jumps at every
  * contact change; ARKode stepping across them failed (ARK_ERR_FAILURE at
- * t = 0.089106214 s). It runs now, and agrees with the core's event-split
- * RK4 (its own steps, 2.2e-7 s, split at the located changes). */
+ * t = 0.089106214 s). It runs now (ARKode stops at every change: root
+ * finding, src/offline/gear_arkode_events.c), and agrees with the core's
+ * event-split RK4 (its own steps, split at the located changes). */
 START_TEST(backlash_contact_damping_runs)
 {
     static const char *const set[] = {"t_end=0.2", "output_dt=1e-4",
                                       "backlash_damping=contact"};
-    char msg[GEAR_CASE_MSG];
-    gear_stats st_rk4, st_ark;
-    big_rows a = {0, 0, NULL}, b = {0, 0, NULL};
-    double e;
-    ck_assert_msg(ks_run(gear_solve_rk4, set, 3, &a, &st_rk4, msg) == 0, "%s",
-                  msg);
-    ck_assert_msg(ks_run(gear_solve_arkode, set, 3, &b, &st_ark, msg) == 0,
-                  "%s", msg);
-    ck_assert_uint_eq(a.n, 2001);
-    e = big_nerr(&b, &a);
+    gear_stats st;
+    size_t rows = 0;
+    const double e = ks_pair(set, 3, 3, &rows, &st);
     printf("arkode vs event-split rk4, backlash_ks contact damping 0.2 s: "
            "normalised difference %.3e (%ld steps, %ld RHS, %ld error-test "
            "failures)\n",
-           e, st_ark.steps, st_ark.rhs_evals, st_ark.err_fails);
+           e, st.steps, st.rhs_evals, st.err_fails);
+    ck_assert_uint_eq(rows, 2001);
     ck_assert_msg(e <= ARK_RK4_CONTACT_TOL, "%.3e", e);
-    free(a.x);
-    free(b.x);
+}
+END_TEST
+
+/* Phase changes too: square-wave stiffness (eps 1.6) and a cracked tooth
+ * on the rattling case, whose boundaries meet at the cracked tooth's entry
+ * and exit (two indicators at one time). 5 ms against the core's rk4 at
+ * dt = 1e-7 s (its own error ~1e-9 here). Measured 6.6e-10; before the
+ * root finding 4.8e-8. */
+START_TEST(phase_and_contact_changes)
+{
+    static const char *const set[] = {
+        "kmb_single=4e8",  "kmb_double=6e8", "contact_ratio=1.6",
+        "crack_depth=0.3", "crack_tooth=3",  "backlash_damping=contact",
+        "t_end=0.005",     "output_dt=1e-5", "dt=1e-7"};
+    gear_stats st;
+    size_t rows = 0;
+    const double e = ks_pair(set, 9, 8, &rows, &st);
+    printf("arkode vs rk4 dt 1e-7, square wave + crack + clearance: %.3e "
+           "(%s)\n",
+           e, st.desc);
+    ck_assert_msg(e <= 1e-8, "%.3e", e);
+    ck_assert_ptr_nonnull(strstr(st.desc, "restarted at "));
 }
 END_TEST
 
@@ -524,6 +559,41 @@ START_TEST(cli_arkode_summary_in_one_pass)
 }
 END_TEST
 
+/* Issue 18's reproducer as given, end to end: exit 0 and every row in the
+ * file (it was exit 1, "ARKode Evolve failed with ARK_ERR_FAILURE (flag -3)
+ * at t = 0.089106214 s", no file). A model without piece changes takes
+ * no root finding (its CSVs are those of before, byte for byte). */
+START_TEST(cli_backlash_contact_reproducer)
+{
+    static char out[1 << 16], csv[1 << 16];
+    char err[8192], args[1024], path[512];
+    FILE *f;
+    size_t n;
+    snprintf(args, sizeof args,
+             "--batch %s/examples/backlash_ks.params --solver arkode "
+             "--t-end 0.2 --output-dt 1e-4 --set backlash_damping=contact "
+             "-o r.csv --summary",
+             GEAR_SOURCE_DIR);
+    ck_assert_msg(gearc(args, out, sizeof out, err, sizeof err) == 0, "%s",
+                  err);
+    ck_assert_msg(strstr(err, "restarted at ") != NULL, "%s", err);
+    snprintf(path, sizeof path, "%s/r.csv", dir);
+    f = fopen(path, "r");
+    ck_assert_ptr_nonnull(f);
+    n = 0;
+    while (fgets(csv, sizeof csv, f) != NULL) {
+        ++n;
+    }
+    fclose(f);
+    ck_assert_uint_eq(n, 2002); /* the header and 2001 rows */
+    snprintf(args, sizeof args,
+             "--batch %s/seed.params --solver arkode --summary",
+             GEAR_TEST_DATA);
+    ck_assert_int_eq(gearc(args, out, sizeof out, err, sizeof err), 0);
+    ck_assert_msg(strstr(err, "restarted at ") == NULL, "%s", err);
+}
+END_TEST
+
 static Suite *offline_suite(void)
 {
     Suite *s = suite_create("offline");
@@ -538,12 +608,14 @@ static Suite *offline_suite(void)
     tcase_add_test(tc, corners_off_grid);
     tcase_add_test(tc, stiff_mesh_implicit_is_cheap);
     tcase_add_test(tc, backlash_contact_damping_runs);
+    tcase_add_test(tc, phase_and_contact_changes);
     suite_add_tcase(s, tc);
     tcase_add_checked_fixture(cli, setup, teardown);
     tcase_set_timeout(cli, 300);
     tcase_add_test(cli, cli_solvers_and_summary);
     tcase_add_test(cli, cli_arkode_failure_exit_1_no_file);
     tcase_add_test(cli, cli_arkode_summary_in_one_pass);
+    tcase_add_test(cli, cli_backlash_contact_reproducer);
     suite_add_tcase(s, cli);
     return s;
 }

@@ -233,7 +233,7 @@ def piecewise_integral(f, dl, b, h, contact_only, deg):
 
 
 @pytest.mark.parametrize("damping", ["contact", "always", "relative", "relative-contact",
-                                     "contact-sine", "always-arkode"])
+                                     "contact-sine", "always-arkode", "contact-arkode"])
 def test_backlash_terms_match_quadrature_of_the_run(tmp_path, damping):
     # examples/backlash_ks.params rattles: a transmission error 1.5 um
     # cos(zp theta2) against a 10 um clearance; the mesh damped in contact
@@ -248,9 +248,12 @@ def test_backlash_terms_match_quadrature_of_the_run(tmp_path, damping):
     if damping.startswith("relative"):
         extra += ["--set", "mesh_damping=relative"]
     if damping.endswith("arkode"):
-        # ARKode's stages, its steps those of the rows (each a stop); with
-        # the damping throughout the integrand has no jump (contact-only
-        # damping: see the closing note of issue 18, 1.3e-8 at rtol 1e-8)
+        # ARKode's stages, its steps those of the rows (each a stop). With
+        # contact-only damping the integrand jumps at every contact change:
+        # ARKode stops there (root finding on the mesh's indicators, the
+        # piece frozen between, src/offline/gear_arkode_events.c), so no
+        # step straddles one (measured: d_qmb 1.3e-13; 1.27e-8 before, when
+        # ARKode stepped across the changes)
         if not have_arkode():
             pytest.skip("gearc without SUNDIALS")
         extra += ["--solver", "arkode"]

@@ -322,6 +322,13 @@ typedef struct gear_model {
     void (*quad)(const struct gear_model *m, const gear_real *y,
                  gear_real tin_Nm, gear_real tout_Nm, gear_real *f);
     void *quad_ctx; /* (rw) for quad's own use */
+    /* (rw) 0 (the default): quad on every stage. 1: for a caller that
+     * integrates on the run's points itself (the host's --summary): quad
+     * only on the substeps that the event stepper takes with a frozen mesh
+     * piece (a plain step's stages cost nothing more), and the event
+     * stepper keeps the mesh force and piece it evaluates at a plain
+     * step's end (gear_rk4.end_piece, end_force). */
+    int quad_frozen_only;
 #endif
 } gear_model;
 
@@ -476,6 +483,16 @@ typedef struct gear_rk4 {
     gear_real h_r;           /* (ro) h as gear_real */
     gear_real h_lo;          /* (ro) h - h_r (compensation) */
     gear_time next_corner;   /* (ro) next profile corner, or < 0 for none */
+#if GEAR_NQ > 0
+    /* (ro) with gear_model.quad_frozen_only: the mesh piece of the state
+     * after the last step and the mesh force there (N, as
+     * gear_mesh_force_piece), as the event stepper evaluated them at the
+     * end of a step (or of its last piece between profile corners) that no
+     * piece change split; end_piece = -1 when it did not (a split step, a
+     * model without mesh events, the flag off) */
+    int end_piece;
+    gear_real end_force;
+#endif
 } gear_rk4;
 
 /* Check h (> 0 and <= model->h_max) and set up; the state is copied. */

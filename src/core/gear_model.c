@@ -73,6 +73,7 @@ int gear_model_init(gear_model *self, const gear_params *p)
 #if GEAR_NQ > 0
     self->quad = NULL;
     self->quad_ctx = NULL;
+    self->quad_frozen_only = 0;
 #endif
     return GEAR_OK;
 }

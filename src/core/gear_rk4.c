@@ -41,6 +41,10 @@ int gear_rk4_init(gear_rk4 *self, const gear_model *m, const gear_state *s0,
     self->h = h;
     gear_split_double(h, &self->h_r, &self->h_lo);
     self->next_corner = gear_model_next_corner(m, t0);
+#if GEAR_NQ > 0
+    self->end_piece = -1;
+    self->end_force = GEAR_R(0.0);
+#endif
     return GEAR_OK;
 }
 

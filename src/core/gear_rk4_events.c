@@ -73,19 +73,47 @@ static gear_real locate(gear_model *mf, const gear_event_ref *r,
     return b;
 }
 
+/* 1 when the plain step's end trial lies in piece p0. With
+ * quad_frozen_only the end's force is kept with its piece (gear_rk4's
+ * end_piece, end_force: the caller's points need no evaluation of their
+ * own), from the same evaluation of the mesh. */
+static int trial_in(const gear_model *m, const gear_state *trial, int p0,
+                    gear_rk4 *rk)
+{
+#if GEAR_NQ > 0
+    if (m->quad_frozen_only) {
+        int p1;
+        const gear_real f1 = gear_mesh_force_piece(m, trial->x, &p1);
+        if (p1 != p0) {
+            return 0;
+        }
+        rk->end_piece = p1;
+        rk->end_force = f1;
+        return 1;
+    }
+#else
+    (void)rk;
+#endif
+    return gear_mesh_piece(m, trial->x) == p0;
+}
+
 /* [t, t + H], free of profile corners. */
 static void segment(const gear_model *m, gear_model *mf, int *have_mf,
-                    gear_state *s, gear_time t, gear_real H, gear_real h_lo)
+                    gear_rk4 *rk, gear_time t, gear_real H, gear_real h_lo)
 {
+    gear_state *s = &rk->s;
     gear_state trial = *s, end;
     const int p0 = gear_mesh_piece(m, s->x);
     gear_real anchor_u = GEAR_R(0.0);
     int piece = p0, anchored = 0, split;
     gear_rk4_stage_advance(&trial, m, t, H, h_lo);
-    if (gear_mesh_piece(m, trial.x) == p0) {
+    if (trial_in(m, &trial, p0, rk)) {
         *s = trial; /* no piece change: the plain step */
         return;
     }
+#if GEAR_NQ > 0
+    rk->end_piece = -1; /* the end not evaluated (a later piece may) */
+#endif
     if (!*have_mf) {
         *mf = *m;
         *have_mf = 1;
@@ -153,7 +181,7 @@ typedef struct events_ctx {
     const gear_model *m;
     gear_model mf; /* the model with a frozen piece, made on first need */
     int have_mf;
-    gear_state *s;
+    gear_rk4 *rk;
 } events_ctx;
 
 static void events_piece(void *ctx, gear_time t, gear_real len,
@@ -161,7 +189,7 @@ static void events_piece(void *ctx, gear_time t, gear_real len,
 {
     events_ctx *c = (events_ctx *)ctx;
     (void)whole;
-    segment(c->m, &c->mf, &c->have_mf, c->s, t, len, len_lo);
+    segment(c->m, &c->mf, &c->have_mf, c->rk, t, len, len_lo);
 }
 
 void gear_rk4_step_events(gear_rk4 *self)
@@ -171,7 +199,7 @@ void gear_rk4_step_events(gear_rk4 *self)
         self->t0 + (gear_time)(self->n + 1u) * (gear_time)self->h;
     ctx.m = self->model;
     ctx.have_mf = 0;
-    ctx.s = &self->s;
+    ctx.rk = self;
     gear_corner_split(self->model, &self->next_corner,
                       gear_rk4_stage_time(self), t_end, self->h_r, self->h_lo,
                       events_piece, &ctx);

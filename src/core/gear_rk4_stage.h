@@ -58,7 +58,9 @@ static void advance_with(gear_state *s, const gear_model *m,
     gear_real k1[GEAR_NX], k2[GEAR_NX], k3[GEAR_NX], k4[GEAR_NX], y[GEAR_NX];
 #if GEAR_NQ > 0
     gear_real f[4][GEAR_NQ];
-    const int quad = m->quad != NULL;
+    /* quad_frozen_only: only on a substep with a frozen piece */
+    const int quad =
+        m->quad != NULL && (!m->quad_frozen_only || m->mesh.piece >= 0);
     const int phase = m->mesh.phase || quad; /* quad reads the stage angle */
 #else
     const int phase = m->mesh.phase;

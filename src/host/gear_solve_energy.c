@@ -21,17 +21,14 @@
  *   by 1.5e-9 relative for the mesh damping at h = 1e-6 s, this rule by
  *   about 1e-13 (tools/tests/test_summary_energy.py).
  * - A step in which the mesh changes piece (the event stepper splits it at
- *   located crossings, where the integrands jump or kink) ends a stretch:
- *   it is redone from its start with the stage quadrature on (the core's
- *   substeps, each with its piece frozen: exact splitting), and the next
- *   stretch starts at its end. Such steps are found by a cheap hook that
- *   marks substeps with a frozen piece (no mesh evaluation), and by the
- *   piece of each point.
+ *   located crossings, where the integrands jump or kink) ends a stretch;
+ *   its terms are the stage quadrature of its substeps, each with its piece
+ *   frozen (exact splitting: the hook, which the core calls on those only,
+ *   quad_frozen_only, marks them), and the next stretch starts at its end.
  * Cost a step: the linear model's propagator, three products and sums;
- * the nonlinear mesh, one evaluation of the mesh (force and piece) at the
- * step's end in contact (none in the clearance's dead zone, where the
- * force needs no phase), against the six of the step itself and the stage
- * quadrature's eight more (damping on d' - e': one in the dead zone too).
+ * the nonlinear mesh, none of the mesh (the stepper's own evaluation of a
+ * plain step's end, gear_rk4.end_force and end_piece), nothing on the
+ * stages of a plain step.
  * Time-varying torques: on the points too, the works as T(t) w, the
  * stretches ended at the profiles' corners, a step with a corner inside
  * by its stage quadrature (profile_step, nl_step).
@@ -367,36 +364,23 @@ int gear_energy_rows_propagator(const gear_run *r, gear_discrete *ds,
 
 /* ---------------------------------------------- the nonlinear mesh */
 
-/* The hook of the run: on the substeps taken with a frozen piece (those
- * of a step that the event stepper splits: the model it passes is its copy
- * with the piece frozen), the stage quadrature of the terms (stage_terms)
- * and a mark (1 a second added to q[0], the work of Tin: nl_change takes
- * the step's h off again); on a plain step nothing (no mesh evaluation:
- * those steps' terms come from the points). */
+/* The hook of the run (quad_frozen_only: the core calls it on the
+ * substeps taken with a frozen piece only, those of a step that the event
+ * stepper splits; a plain step's stages call nothing, its terms come from
+ * the points): the stage quadrature of the terms (stage_terms) and a mark
+ * (1 a second added to q[0], the work of Tin: nl_change takes the step's
+ * h off again). */
 static void event_terms(const gear_model *m, const gear_real *y,
                         gear_real tin_Nm, gear_real tout_Nm, gear_real *f)
 {
-    int i;
-    if (m->mesh.piece >= 0) {
-        stage_terms(m, y, tin_Nm, tout_Nm, f);
-        f[0] += GEAR_R(1.0);
-        return;
-    }
-    for (i = 0; i < GEAR_NQ; ++i) {
-        f[i] = GEAR_R(0.0);
-    }
+    stage_terms(m, y, tin_Nm, tout_Nm, f);
+    f[0] += GEAR_R(1.0);
 }
 
-/* The integrands at a point and its piece: one evaluation of the mesh,
- * or in a known piece (known >= 0) as gear_mesh_force_in_piece (none in
- * the clearance's dead zone). */
-static inline int point_terms(const gear_model *m, const gear_real *x,
-                              int known, double f[GREG_F])
+/* The integrands at a point in piece with mesh force fm (N), its piece */
+static inline int mesh_terms(const gear_model *m, const gear_real *x, int piece,
+                             double fm, double f[GREG_F])
 {
-    int piece = known;
-    const double fm =
-        (double)(known >= 0 ? gear_mesh_force_in_piece(m, x, known)
-                            : gear_mesh_force_piece(m, x, &piece));
     const double vd = (double)x[GEAR_X_VD];
     const double fd = damping_of(m, piece, vd);
     f[0] = (double)x[GEAR_X_V1] * (double)x[GEAR_X_V1];
@@ -405,6 +389,18 @@ static inline int point_terms(const gear_model *m, const gear_real *x,
     f[3] = (fm - fd) * vd;
     f[4] = f[5] = 0.0; /* constant torques: the works from the angles */
     return piece;
+}
+
+/* The same, from one evaluation of the mesh, or in a known piece (known
+ * >= 0) as gear_mesh_force_in_piece (none in the clearance's dead zone) */
+static inline int point_terms(const gear_model *m, const gear_real *x,
+                              int known, double f[GREG_F])
+{
+    int piece = known;
+    const double fm =
+        (double)(known >= 0 ? gear_mesh_force_in_piece(m, x, known)
+                            : gear_mesh_force_piece(m, x, &piece));
+    return mesh_terms(m, x, piece, fm, f);
 }
 
 /* The nonlinear run: the stepper, its two models, the terms. */
@@ -530,9 +526,12 @@ static void nl_step(nl_run *c)
     }
     gear_rk4_step(&c->rk);
     marked = c->rk.s.q[0] > 0.0 || c->rk.s.q[0] < 0.0; /* q is 0 before */
-    p1 = point_terms(&c->m_mark, c->rk.s.x, dead ? c->piece : -1, f);
-    if (marked && dead) {
-        p1 = point_terms(&c->m_mark, c->rk.s.x, -1, f);
+    if (c->rk.end_piece >= 0) { /* the stepper's evaluation of the end */
+        p1 = mesh_terms(&c->m_mark, c->rk.s.x, c->rk.end_piece,
+                        (double)c->rk.end_force, f);
+    } else {
+        p1 = point_terms(&c->m_mark, c->rk.s.x, dead && !marked ? c->piece : -1,
+                         f);
     }
     changed = inside || marked || p1 != c->piece;
     if (changed) {
@@ -567,6 +566,7 @@ int gear_solve_rk4_energy(const gear_run *r, gear_row_sink sink, void *ctx,
     c.m_full.quad = stage_terms;
     c.m_mark = r->model;
     c.m_mark.quad = event_terms;
+    c.m_mark.quad_frozen_only = 1;
     /* in the dead zone the force needs no evaluation, unless the damping
      * acts on d' - e' there (e' needs the phase) */
     c.dead_known = r->model.mesh.on && r->model.mesh.backlash &&

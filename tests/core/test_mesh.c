@@ -9,6 +9,9 @@
  *  - RK4 split at located discontinuities keeps 4th order on the square
  *    wave (error ratio >= 12 per halving of h) where a smeared step would
  *    be 1st order.
+ *  - quad_frozen_only: the quadrature hook only on the event stepper's
+ *    frozen substeps, the same states and integrals bit for bit, and the
+ *    kept end of a plain step (end_piece, end_force) the mesh's own.
  *  - examples/backlash_ks.params (single-sided impacts; and double-sided
  *    with b = 2 um) against a tight ARKode solution (rtol 1e-12): the
  *    contact-loss fraction equal, the peak mesh force to 1e-8, the
@@ -309,6 +312,110 @@ START_TEST(split_steps_keep_fourth_order)
 }
 END_TEST
 
+#if GEAR_NQ > 0
+/* A quadrature hook that counts its calls: on a substep with a frozen
+ * piece some smooth terms of the stage, on a plain stage 0 (what the
+ * host's --summary hook did before quad_frozen_only). */
+static long quad_frozen, quad_plain;
+
+static void count_quad(const gear_model *m, const gear_real *y,
+                       gear_real tin_Nm, gear_real tout_Nm, gear_real *f)
+{
+    const int frozen = m->mesh.piece >= 0;
+    int i;
+    (void)tin_Nm;
+    (void)tout_Nm;
+    quad_frozen += frozen;
+    quad_plain += !frozen;
+    for (i = 0; i < GEAR_NQ; ++i) {
+        f[i] = frozen ? y[GEAR_X_VD] * (gear_real)(i + 1) : GEAR_R(0.0);
+    }
+}
+
+/* n steps of m with count_quad, quad_frozen_only off and on side by side:
+ * the states and quadratures bit for bit the same, no call on a plain
+ * stage, and each kept end (end_piece >= 0) the mesh's own evaluation of
+ * the state after the step; splits = the steps without one. */
+static void frozen_only_case(const gear_model *m, const gear_state *s0,
+                             double h, long n, long *splits)
+{
+    gear_model ma = *m, mb = *m;
+    gear_rk4 a, b;
+    long i, frozen_a = 0, frozen_b = 0;
+    ma.quad = mb.quad = count_quad;
+    mb.quad_frozen_only = 1;
+    ck_assert_int_eq(gear_rk4_init(&a, &ma, s0, h, 0.0), GEAR_OK);
+    ck_assert_int_eq(gear_rk4_init(&b, &mb, s0, h, 0.0), GEAR_OK);
+    *splits = 0;
+    for (i = 0; i < n; ++i) {
+        long before;
+        quad_frozen = quad_plain = 0;
+        gear_rk4_step(&a);
+        frozen_a += quad_frozen;
+        quad_frozen = quad_plain = 0;
+        gear_rk4_step(&b);
+        before = frozen_b;
+        frozen_b += quad_frozen;
+        ck_assert_int_eq(quad_plain, 0);
+        ck_assert_int_eq(memcmp(&a.s, &b.s, sizeof a.s), 0);
+        ck_assert_int_eq(a.end_piece, -1);
+        if (b.end_piece >= 0) {
+            int piece;
+            const gear_real f = gear_mesh_force_piece(&mb, b.s.x, &piece);
+            ck_assert_int_eq(b.end_piece, piece);
+            ck_assert_int_eq(piece, gear_mesh_piece(&mb, b.s.x));
+            ck_assert(b.end_force == f);
+        } else {
+            ck_assert_int_gt(frozen_b, before); /* a split step */
+            ++*splits;
+        }
+    }
+    ck_assert_int_eq(frozen_a, frozen_b);
+}
+
+START_TEST(frozen_only_quadrature_and_kept_end)
+{
+    gear_model m;
+    gear_mesh g;
+    gear_state s0;
+    gear_profile tin, tout;
+    static const gear_time pt[3] = {0.0, 0.0031, 0.00310071};
+    static const gear_real pv[3] = {5.0, 5.0, 7.0};
+    static gear_real slope[3];
+    long splits;
+    /* the square wave and the crack: phase events */
+    square_case(&m, &g);
+    ck_assert_int_eq(gear_state_init(&s0, &m, GEAR_START_REST, 0.0, 0.0, 0.0),
+                     GEAR_OK);
+    frozen_only_case(&m, &s0, 1e-4 / 67.0, 6700, &splits);
+    printf("frozen-only: square wave %ld split steps", splits);
+    ck_assert_int_ge(splits, 3); /* 5 */
+    ck_assert_int_lt(splits, 300);
+    /* backlash_ks.params with contact damping and a Tin ramp whose
+     * corners split steps: contact events and corners */
+    memset(&g, 0, sizeof g);
+    g.z_p = 20;
+    g.backlash_m = 1e-5;
+    g.damping_contact_only = 1;
+    g.n_ste = 1;
+    g.ste_cos[0] = 1.5e-6;
+    P.qmb = 9429.55;
+    P.fc = 0.0;
+    ck_assert_int_eq(gear_model_init(&m, &P), GEAR_OK);
+    ck_assert_int_eq(gear_model_set_mesh(&m, &g), GEAR_OK);
+    gear_profile_pwl(&tin, pt, pv, slope, 3);
+    gear_profile_const(&tout, 10.0);
+    ck_assert_int_eq(gear_model_set_profiles(&m, &tin, &tout), GEAR_OK);
+    ck_assert_int_eq(
+        gear_state_init(&s0, &m, GEAR_START_STEADY, 800.0, 0.0, 0.0), GEAR_OK);
+    frozen_only_case(&m, &s0, 1.5625e-6, 6400, &splits);
+    printf(", backlash %ld\n", splits);
+    ck_assert_int_ge(splits, 20); /* 50 */
+    ck_assert_int_lt(splits, 640);
+}
+END_TEST
+#endif
+
 /* ------------------------------------- the Kahraman & Singh-like case */
 
 /* Fraction of rows out of contact, peak mesh force (N). */
@@ -424,6 +531,9 @@ int main(void)
     tcase_add_test(tc, time_varying_stiffness_by_hand);
     tcase_add_test(tc, transmission_error_and_crack_by_hand);
     tcase_add_test(tc, split_steps_keep_fourth_order);
+#if GEAR_NQ > 0
+    tcase_add_test(tc, frozen_only_quadrature_and_kept_end);
+#endif
     tcase_add_test(tc, kahraman_singh_single_sided);
     tcase_add_test(tc, kahraman_singh_double_sided);
     suite_add_tcase(s, tc);

@@ -124,6 +124,7 @@ add_library(gear_host STATIC
   src/host/gear_run_budget.c
   src/host/gear_run_step.c
   src/host/gear_solve_energy.c
+  src/host/gear_solve_energy_nl.c
   src/host/gear_solve_exact_energy.c
   src/host/gear_solve_exact_profile.c
   src/host/gear_solve_exact_pieces.c

@@ -35,8 +35,16 @@ static void advance_frozen(gear_model *mf, int piece, gear_state *s,
     gear_rk4_stage_advance(s, mf, t, h, GEAR_R(0.0));
 }
 
+#if GEAR_NQ > 0
+typedef void (*quad_fn)(const gear_model *m, const gear_real *y,
+                        gear_real tin_Nm, gear_real tout_Nm, gear_real *f);
+#endif
+
 /* First tau in (0, H] where boundary comp crosses zero (g0 > 0 > g1), by
- * regula falsi (Illinois); *at gets the state just beyond (g < 0). */
+ * regula falsi (Illinois); *at gets the state just beyond (g < 0). The
+ * trials run without the quadratures (gear_model.quad: the state never
+ * reads them); the one kept is redone with them from the same start, the
+ * same state bit for bit. */
 static gear_real locate(gear_model *mf, const gear_event_ref *r,
                         const gear_state *s, gear_time t, gear_real H, int comp,
                         gear_real g0, gear_real g1, const gear_state *end,
@@ -44,6 +52,10 @@ static gear_real locate(gear_model *mf, const gear_event_ref *r,
 {
     gear_real a = GEAR_R(0.0), b = H, ga = g0, gb = g1;
     int side = 0, it;
+#if GEAR_NQ > 0
+    const quad_fn quad = mf->quad;
+    mf->quad = NULL;
+#endif
     *at = *end;
     for (it = 0; it < MAX_ITER && b - a > mf->mesh.tol * H; ++it) {
         gear_real tc = b - gb * (b - a) / (gb - ga), gc;
@@ -70,6 +82,13 @@ static gear_real locate(gear_model *mf, const gear_event_ref *r,
             side = 1;
         }
     }
+#if GEAR_NQ > 0
+    mf->quad = quad;
+    if (quad != NULL && b < H) { /* a trial was kept: its quadratures */
+        *at = *s;
+        advance_frozen(mf, r->piece, at, t, b);
+    }
+#endif
     return b;
 }
 

@@ -1,5 +1,5 @@
 /*
- * gear_solve_acc.h - private to gear_solve_energy.c: the energy terms of
+ * gear_solve_acc.h - private to gear_solve_energy.c and _nl.c: the terms of
  * a --summary run as they are integrated alongside it: the totals of the
  * finished stretches and event steps, the open stretch (Gregory's rule,
  * gear_solve_greg.h), and the terms of a row.

@@ -1,5 +1,5 @@
 /*
- * gear_solve_torque.h - private to gear_solve_energy.c: a torque profile's
+ * gear_solve_torque.h - private to gear_solve_energy_nl.c: a torque profile's
  * value at the run's consecutive points t_k = t0 + k h, as the works' T(t)
  * w need them, without a sin a point: a sine by rotation through the step's
  * angle from an anchor evaluated every TORQUE_ANCHOR points (as
@@ -42,7 +42,9 @@ static inline double point_torque_next(point_torque *q, gear_time t)
 {
     const gear_profile *p = q->p;
     if (!q->sine) {
-        return (double)gear_profile_eval(p, t, t);
+        return p->kind == GEAR_PROFILE_CONST
+                   ? (double)p->value /* as gear_profile_eval */
+                   : (double)gear_profile_eval(p, t, t);
     }
     if (q->left == 0u) {
         const double arg = TORQUE_TWO_PI * (double)p->freq_hz * (double)t +

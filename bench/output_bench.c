@@ -1,7 +1,8 @@
 /*
  * output_bench.c - issue 18's figures, each measured side by side
  * (interleaved runs, medians; CPU time of the child, user + system, so
- * that other load on the machine counts less than wall time would):
+ * that other load on the machine counts less than wall time would; the
+ * ratios are medians of each round's ratio, side_by_side):
  *   1. formatting alone, ns per value: gear_fmt_double against
  *      snprintf("%.17g") and against memcpy of a fixed 20-byte string (the
  *      floor), on the values of a Table 1 run;
@@ -75,26 +76,44 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Median CPU time of a and of b, runs interleaved; 0, or -1 on failure. */
+/* Median CPU time of a and of b over runs rounds, and the median of the
+ * rounds' ratios a/b; 0, or -1 on failure. The two run one after the other
+ * in each round, the order alternating from round to round (a drift of the
+ * machine's load within a round then favours neither), after one round
+ * not counted (the binary and the files in the page cache). A burst of
+ * other load moves the ratio of the one round it hits, and a median of
+ * rounds' ratios is not moved by a few (medians of two separately sorted
+ * lists can pair a's quiet runs with b's busy ones). */
 static int side_by_side(char *const a[], char *const b[], int runs, double *ma,
-                        double *mb)
+                        double *mb, double *ratio)
 {
     double *ta = malloc((size_t)runs * sizeof *ta);
     double *tb = malloc((size_t)runs * sizeof *tb);
-    int i, ok = ta != NULL && tb != NULL;
+    double *tr = malloc((size_t)runs * sizeof *tr);
+    int i, ok = ta != NULL && tb != NULL && tr != NULL;
+    ok = ok && run_once(a) >= 0.0 && run_once(b) >= 0.0;
     for (i = 0; ok && i < runs; ++i) {
-        ta[i] = run_once(a);
-        tb[i] = run_once(b);
-        ok = ta[i] >= 0.0 && tb[i] >= 0.0;
+        if (i % 2 == 0) {
+            ta[i] = run_once(a);
+            tb[i] = run_once(b);
+        } else {
+            tb[i] = run_once(b);
+            ta[i] = run_once(a);
+        }
+        ok = ta[i] >= 0.0 && tb[i] > 0.0;
+        tr[i] = ok ? ta[i] / tb[i] : 0.0;
     }
     if (ok) {
         qsort(ta, (size_t)runs, sizeof *ta, cmp_double);
         qsort(tb, (size_t)runs, sizeof *tb, cmp_double);
+        qsort(tr, (size_t)runs, sizeof *tr, cmp_double);
         *ma = ta[runs / 2];
         *mb = tb[runs / 2];
+        *ratio = tr[runs / 2];
     }
     free(ta);
     free(tb);
+    free(tr);
     return ok ? 0 : -1;
 }
 
@@ -199,7 +218,7 @@ static void bench_format(const char *gearc, const char *params)
 static void with_summary(const char *what, char **plain, int runs)
 {
     char *sum[32], flag[] = "--summary";
-    double a, b;
+    double a, b, ratio;
     int n = 0;
     while (plain[n] != NULL && n < 30) {
         sum[n] = plain[n];
@@ -207,10 +226,10 @@ static void with_summary(const char *what, char **plain, int runs)
     }
     sum[n] = flag;
     sum[n + 1] = NULL;
-    if (side_by_side(sum, plain, runs, &a, &b) == 0) {
+    if (side_by_side(sum, plain, runs, &a, &b, &ratio) == 0) {
         printf("%s with --summary / without: %.3f ms / %.3f ms = %.2f "
                "(target <= 1.15)\n",
-               what, 1e3 * a, 1e3 * b, a / b);
+               what, 1e3 * a, 1e3 * b, ratio);
     }
 }
 
@@ -299,7 +318,7 @@ static void bench_backlash_profile(char *gearc, const char *backlash,
 static void bench_backlash(char *gearc, const char *params, const char *given,
                            const char *tmp, char *out, int runs)
 {
-    double a, b;
+    double a, b, ratio;
     {
         char backlash[4096];
         const char *slash = strrchr(params, '/');
@@ -319,10 +338,10 @@ static void bench_backlash(char *gearc, const char *params, const char *given,
                              "--t-end", "0.2",     "--output-dt",
                              "1e-4",    "--set",   "backlash_damping=contact",
                              "-o",      out,       NULL};
-            if (side_by_side(sum, plain, runs, &a, &b) == 0) {
+            if (side_by_side(sum, plain, runs, &a, &b, &ratio) == 0) {
                 printf("0.2 s of %s (contact damping) with --summary / "
                        "without: %.1f ms / %.1f ms = %.2f (target <= 1.15)\n",
-                       backlash, 1e3 * a, 1e3 * b, a / b);
+                       backlash, 1e3 * a, 1e3 * b, ratio);
             }
             bench_backlash_profile(gearc, backlash, tmp, out, runs);
             {
@@ -351,8 +370,9 @@ static void bench_backlash(char *gearc, const char *params, const char *given,
 int main(int argc, char **argv)
 {
     const int runs = argc > 3 ? atoi(argv[3]) : 21;
+    const int sruns = runs > 15 ? 15 : runs; /* the --summary lines' rounds */
     char *gearc, *params, tmp[] = "/tmp/gearc_bench_XXXXXX", out[64];
-    double a, b;
+    double a, b, ratio;
     if (argc < 3) {
         fprintf(stderr, "usage: output_bench GEARC PARAMS [RUNS]\n");
         return 2;
@@ -363,14 +383,18 @@ int main(int argc, char **argv)
         return 1;
     }
     snprintf(out, sizeof out, "%s/out.csv", tmp);
+    printf("side by side: CPU times are medians over rounds of the two runs "
+           "(order alternating, %d rounds for --summary, %d for the whole "
+           "process), a ratio the median of the rounds' ratios\n",
+           sruns, runs * 3);
     bench_format(gearc, params);
     {
         char *exact[] = {gearc, "--batch", params, "--solver", "exact", NULL};
         char *version[] = {gearc, "--version", NULL};
-        if (side_by_side(exact, version, runs * 3, &a, &b) == 0) {
+        if (side_by_side(exact, version, runs * 3, &a, &b, &ratio) == 0) {
             printf("whole process, --solver exact (501 rows of Table 1) / "
                    "--version: %.3f ms / %.3f ms = %.2f (target <= 1.6)\n",
-                   1e3 * a, 1e3 * b, a / b);
+                   1e3 * a, 1e3 * b, ratio);
         }
     }
     {
@@ -378,10 +402,11 @@ int main(int argc, char **argv)
                         "--output-dt", "1e-4",    "-o",   out,       NULL};
         char *coarse[] = {gearc,         "--batch", params, "--t-end", "10",
                           "--output-dt", "1e-2",    "-o",   out,       NULL};
-        if (side_by_side(fine, coarse, runs > 7 ? 7 : runs, &a, &b) == 0) {
+        if (side_by_side(fine, coarse, runs > 7 ? 7 : runs, &a, &b, &ratio) ==
+            0) {
             printf("10 s rk4 to a file, rows every 1e-4 s / every 1e-2 s: "
                    "%.1f ms / %.1f ms = %.2f (target <= 1.5)\n",
-                   1e3 * a, 1e3 * b, a / b);
+                   1e3 * a, 1e3 * b, ratio);
         }
     }
     {
@@ -389,10 +414,10 @@ int main(int argc, char **argv)
                        "-o",  out,       "--summary", NULL};
         char *plain[] = {gearc, "--batch", params, "--t-end",
                          "1",   "-o",      out,    NULL};
-        if (side_by_side(sum, plain, runs > 7 ? 7 : runs, &a, &b) == 0) {
+        if (side_by_side(sum, plain, sruns, &a, &b, &ratio) == 0) {
             printf("1 s to a file with --summary / without: %.1f ms / %.1f "
                    "ms = %.2f (target <= 1.15)\n",
-                   1e3 * a, 1e3 * b, a / b);
+                   1e3 * a, 1e3 * b, ratio);
         }
     }
     {
@@ -400,8 +425,7 @@ int main(int argc, char **argv)
                          "--t-end", "1",       "-o",   out,        NULL};
         char *plain05[] = {gearc,   "--batch", params, "--solver",
                            "exact", "-o",      out,    NULL};
-        with_summary("--solver exact, 1 s to a file", plain,
-                     runs > 7 ? 7 : runs);
+        with_summary("--solver exact, 1 s to a file", plain, sruns);
         with_summary("--solver exact, whole process (501 rows)", plain05,
                      runs * 3);
     }
@@ -410,12 +434,10 @@ int main(int argc, char **argv)
          * its own stages */
         char *plain_a[] = {gearc,     "--batch", params, "--solver", "arkode",
                            "--t-end", "1",       "-o",   out,        NULL};
-        with_summary("--solver arkode, 1 s to a file", plain_a,
-                     runs > 7 ? 7 : runs);
+        with_summary("--solver arkode, 1 s to a file", plain_a, sruns);
     }
-    bench_profiles(gearc, params, tmp, out, runs > 7 ? 7 : runs);
-    bench_backlash(gearc, params, argc > 4 ? argv[4] : NULL, tmp, out,
-                   runs > 7 ? 7 : runs);
+    bench_profiles(gearc, params, tmp, out, sruns);
+    bench_backlash(gearc, params, argc > 4 ? argv[4] : NULL, tmp, out, sruns);
     unlink(out);
     rmdir(tmp);
     return 0;

@@ -17,6 +17,14 @@
  * (gear_model_torques with t_seg = the interval's midpoint), as the core's
  * RK4 splits its steps.
  *
+ * Mesh piece changes (arkode, arkode-implicit; a clearance, square-wave
+ * stiffness or a crack, separation = deflection): the RHS is the model
+ * with its mesh piece frozen, ARKode's root finding stops at each of the
+ * piece's boundaries (the core's gear_mesh_indicators), the step that
+ * found it is taken again up to the root, and ARKode is reset there in the
+ * next piece, so no step has stages in two pieces (gear_arkode_events.c).
+ * --summary lists the number of restarts.
+ *
  * Tolerances (arkode, arkode-implicit): rtol = r->c->rtol or
  * GEAR_ARKODE_RTOL; a vector of absolute tolerances atol * scale_i with
  * atol = r->c->atol or GEAR_ARKODE_ATOL and scale 1 for the angles (rad)

@@ -513,6 +513,20 @@ START_TEST(cli_arkode_failure_exit_1_no_file)
 }
 END_TEST
 
+/* The balance's residual relative to the input work in --summary's text
+ * ("residual ... J = R of the input work"); 1 when missing. */
+static double input_work_residual(const char *err)
+{
+    const char *res = strstr(err, " of the input work");
+    if (res == NULL) {
+        return 1.0;
+    }
+    while (res > err && res[-1] != '=') {
+        --res;
+    }
+    return atof(res);
+}
+
 /* --summary of arkode in one pass (issue 18): the energy terms at ARKode's
  * own stages, found after each accepted step by their times; checked here
  * so that every SUNDIALS the build takes (6.4 and make test-sundials7's
@@ -524,7 +538,6 @@ START_TEST(cli_arkode_summary_in_one_pass)
 {
     static char with[1 << 20], plain[1 << 20];
     char err[8192], args[1024];
-    const char *res;
     double resid = 1.0;
     snprintf(args, sizeof args,
              "--batch %s/seed.params --solver arkode --summary",
@@ -538,12 +551,7 @@ START_TEST(cli_arkode_summary_in_one_pass)
                                   "ARKode's own steps") != NULL &&
                       strstr(err, "second pass") == NULL,
                   "%s", err);
-    res = strstr(err, " of the input work");
-    ck_assert_ptr_nonnull(res);
-    while (res > err && res[-1] != '=') {
-        --res;
-    }
-    resid = atof(res);
+    resid = input_work_residual(err);
     ck_assert_msg(fabs(resid) < 1e-10, "residual %g: %s", resid, err);
     snprintf(args, sizeof args, "--batch %s/seed.params --solver arkode",
              GEAR_TEST_DATA);
@@ -577,6 +585,14 @@ START_TEST(cli_backlash_contact_reproducer)
     ck_assert_msg(gearc(args, out, sizeof out, err, sizeof err) == 0, "%s",
                   err);
     ck_assert_msg(strstr(err, "restarted at ") != NULL, "%s", err);
+    if (strstr(err, "energy balance") != NULL) {
+        /* the stages found across the restarts (SUNDIALS 6.4 and 7.9):
+         * one pass, and the balance closes (measured 4.3e-13) */
+        ck_assert_msg(strstr(err, "ARKode's own steps") != NULL &&
+                          strstr(err, "second pass") == NULL,
+                      "%s", err);
+        ck_assert_msg(fabs(input_work_residual(err)) < 1e-10, "%s", err);
+    }
     snprintf(path, sizeof path, "%s/r.csv", dir);
     f = fopen(path, "r");
     ck_assert_ptr_nonnull(f);

@@ -18,9 +18,10 @@
  * RK4 splits its steps.
  *
  * Mesh piece changes (arkode, arkode-implicit; a clearance, square-wave
- * stiffness or a crack, separation = deflection): the RHS is the model
+ * stiffness or a crack): the RHS is the model
  * with its mesh piece frozen, ARKode's root finding stops at each of the
- * piece's boundaries (the core's gear_mesh_indicators), the step that
+ * piece's boundaries (the core's gear_mesh_indicators; with separation =
+ * force also the flanks' forces), the step that
  * found it is taken again up to the root, and ARKode is reset there in the
  * next piece, so no step has stages in two pieces (gear_arkode_events.c).
  * --summary lists the number of restarts.

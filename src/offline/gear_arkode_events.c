@@ -22,7 +22,8 @@
  *   first step t* - t_n, stop time t*), so that the state at t* is the
  *   method's own step end, not the dense output's, and --summary's terms
  *   (gear_arkode_energy.c, the stages of each accepted step) see a step
- *   that ends at the change. The crossed indicators' signs flip, the piece
+ *   that ends at the change. The crossed indicators' signs flip (and those
+ *   of any other that crossed in the redone step: flip_across), the piece
  *   follows from the signs, and ARKode is reset at t* with the step it
  *   would have tried next.
  * - A step that ends outside its piece without a root (a start on a
@@ -31,10 +32,10 @@
  * Profile corners and rows are stops as before (gear_arkode.c); the rows
  * stay on the output grid.
  *
- * Not done here: separation = force (the piece depends on the flank's
- * force, which gear_mesh_indicators does not give): that mesh keeps the
- * piece-from-the-state RHS, stepped across the changes by ARKode's error
- * control.
+ * With separation = force a flank is in contact while its deflection is
+ * and its force is compressive: two more indicators, the drive and back
+ * flanks' forces k delta + fd and k (delta + b) + fd, from the core's force
+ * law (gear_mesh_force_in_piece in the flank's piece, plus fc).
  */
 #define _POSIX_C_SOURCE 200809L
 #include "gear_arkode_internal.h"
@@ -53,7 +54,12 @@
 static int piece_of_signs(const gear_mesh_coef *c, const int *s)
 {
     int piece = 0;
-    if (c->backlash && s[0] < 0) {
+    if (c->backlash && c->sep_force) {
+        /* as contact_bits: deflection and force both on the flank's side */
+        if (!(s[0] > 0 && s[6] > 0)) {
+            piece |= s[1] < 0 && s[7] < 0 ? GEAR_PIECE_BACK : GEAR_PIECE_DEAD;
+        }
+    } else if (c->backlash && s[0] < 0) {
         piece |= s[1] > 0 ? GEAR_PIECE_DEAD : GEAR_PIECE_BACK;
     }
     if (c->square && s[2] * s[3] < 0) {
@@ -77,20 +83,37 @@ static void core_y(const seg_data *d, const double *y, gear_real *yc)
     yc[GEAR_X_W1] += d->w1_hi + d->w1_lo;
 }
 
+/* The indicators at the core state yc: gear_mesh_indicators', and with
+ * separation = force the flanks' forces (F + fc in the drive and the back
+ * flank's piece, the phase of the frozen piece: continuous within it). */
+static void indicators(const gear_model *m, int phase_piece,
+                       const gear_real *yc, gear_real *z)
+{
+    (void)gear_mesh_indicators(m, yc, z);
+    z[6] = GEAR_R(1.0);
+    z[7] = GEAR_R(1.0);
+    if (m->mesh.backlash && m->mesh.sep_force) {
+        const int ph = phase_piece & (GEAR_PIECE_DOUBLE | GEAR_PIECE_CRACK);
+        z[6] = gear_mesh_force_in_piece(m, yc, ph) + m->mesh.fc;
+        z[7] =
+            gear_mesh_force_in_piece(m, yc, ph | GEAR_PIECE_BACK) + m->mesh.fc;
+    }
+}
+
 /* The signs at state y in the piece gear_mesh_piece gives there: strict
  * signs, and for an indicator that is exactly zero the sign that gives
  * that piece. */
 static void signs_at(const ark_solver *a, const double *y, int *sign)
 {
-    gear_real yc[GEAR_NX], z[GEAR_MESH_N_INDICATORS];
+    gear_real yc[GEAR_NX], z[ARK_EVENT_N];
     gear_model m = a->mf; /* unfrozen: the piece of the state */
-    int i, zero[GEAR_MESH_N_INDICATORS] = {0}, nz = 0, want;
+    int i, zero[ARK_EVENT_N] = {0}, nz = 0, want;
     unsigned combo;
     core_y(&a->d, y, yc);
-    (void)gear_mesh_indicators(&m, yc, z);
     m.mesh.piece = -1;
     want = gear_mesh_piece(&m, yc);
-    for (i = 0; i < GEAR_MESH_N_INDICATORS; ++i) {
+    indicators(&m, want, yc, z);
+    for (i = 0; i < ARK_EVENT_N; ++i) {
         sign[i] = z[i] > GEAR_R(0.0) ? 1 : -1;
         if (z[i] == GEAR_R(0.0)) {
             zero[nz++] = i;
@@ -118,7 +141,7 @@ static int root_g(sunrealtype t, N_Vector y, sunrealtype *gout, void *user_data)
 {
     const seg_data *d = (const seg_data *)user_data;
     ark_events *ev = d->ev;
-    gear_real yc[GEAR_NX], z[GEAR_MESH_N_INDICATORS];
+    gear_real yc[GEAR_NX], z[ARK_EVENT_N];
     int j, outside = 0;
     if (ev->muted) {
         for (j = 0; j < ev->n_g; ++j) {
@@ -127,7 +150,7 @@ static int root_g(sunrealtype t, N_Vector y, sunrealtype *gout, void *user_data)
         return 0;
     }
     core_y(d, N_VGetArrayPointer(y), yc);
-    (void)gear_mesh_indicators(d->m, yc, z);
+    indicators(d->m, ev->piece, yc, z);
     for (j = 0; j < ev->n_g; ++j) {
         const int i = ev->idx[j];
         gout[j] = (double)ev->sign[i] * (double)z[i];
@@ -142,9 +165,9 @@ int gear_ark_events_init(ark_solver *a, char *msg)
 {
     ark_events *ev = &a->ev;
     const gear_mesh_coef *c = &a->d.m->mesh;
-    int dir[GEAR_MESH_N_INDICATORS], j;
+    int dir[ARK_EVENT_N], j;
     memset(ev, 0, sizeof *ev);
-    if (!c->on || !c->events || c->sep_force) {
+    if (!c->on || !c->events) {
         return 0;
     }
     a->mf = *a->d.m;
@@ -156,6 +179,10 @@ int gear_ark_events_init(ark_solver *a, char *msg)
     if (c->backlash) {
         ev->idx[ev->n_g++] = 0;
         ev->idx[ev->n_g++] = 1;
+    }
+    if (c->backlash && c->sep_force) {
+        ev->idx[ev->n_g++] = 6;
+        ev->idx[ev->n_g++] = 7;
     }
     if (c->square) {
         ev->idx[ev->n_g++] = 2;
@@ -253,29 +280,54 @@ static int switch_at(ark_solver *a, double t, double target, double h0,
     return 0;
 }
 
+/* At a root at t (a->y the redone state; g0 the root functions at the
+ * redone step's start): the signs of the crossed indicators flipped, and
+ * of any other that crossed in the step too (two boundaries at one time,
+ * such as a crack's and the square wave's at a tooth's entry, cross within
+ * rounding of each other) or that the piece reached puts across (with
+ * separation = force a flank's force jumps with the stiffness at a phase
+ * change); each flips once, ev->piece the piece reached. A function that
+ * only sits on its boundary (its own change just taken) does not flip. */
+static void flip_across(ark_solver *a, double t, const int *found,
+                        const sunrealtype *g0)
+{
+    ark_events *ev = &a->ev;
+    sunrealtype g[ARK_EVENT_N] = {0}, prev[ARK_EVENT_N] = {0};
+    int flipped[ARK_EVENT_N] = {0}, j, more = 1, pass;
+    memcpy(prev, g0, sizeof prev);
+    for (pass = 0; more && pass <= ev->n_g; ++pass) {
+        (void)root_g(t, a->y, g, &a->d);
+        more = 0;
+        for (j = 0; j < ev->n_g; ++j) {
+            const int across = g[j] < 0.0 && prev[j] > 0.0;
+            if (!flipped[j] && ((pass == 0 && found[j] != 0) || across)) {
+                ev->sign[ev->idx[j]] = -ev->sign[ev->idx[j]];
+                flipped[j] = 1;
+                more = 1;
+            }
+        }
+        memcpy(prev, g, sizeof prev);
+        set_piece(a);
+    }
+}
+
 /* ARK_ROOT_RETURN at t_root: the step redone to it, the crossed
  * indicators' signs flipped, the restart there. */
 static int at_root(ark_solver *a, double t_root, double target, double tiny,
                    char *msg)
 {
     ark_events *ev = &a->ev;
-    int found[GEAR_MESH_N_INDICATORS] = {0}, j;
-    sunrealtype hnext = 0.0, g[GEAR_MESH_N_INDICATORS] = {0};
+    int found[ARK_EVENT_N] = {0};
+    sunrealtype hnext = 0.0, g0[ARK_EVENT_N] = {0};
     ARK_CHECK(a, "GetRootInfo",
               GEAR_ARK(a->stepper, GetRootInfo)(a->mem, found), t_root, msg);
     (void)GEAR_ARK(a->stepper, GetCurrentStep)(a->mem, &hnext);
+    memcpy(N_VGetArrayPointer(a->y), ev->y_n, sizeof ev->y_n);
+    (void)root_g(ev->t_n, a->y, g0, &a->d);
     if (redo_to(a, t_root, tiny, msg) != 0) {
         return 1;
     }
-    /* the crossed ones, and any other already across at the redone state
-     * (two boundaries at one time, such as a crack's and the square
-     * wave's at a tooth's entry, cross within rounding of each other) */
-    (void)root_g(t_root, a->y, g, &a->d);
-    for (j = 0; j < ev->n_g; ++j) {
-        if (found[j] != 0 || g[j] < 0.0) {
-            ev->sign[ev->idx[j]] = -ev->sign[ev->idx[j]];
-        }
-    }
+    flip_across(a, t_root, found, g0);
     ++ev->roots;
     return switch_at(a, t_root, target, (double)hnext, msg);
 }
@@ -286,7 +338,7 @@ static int check_piece(ark_solver *a, double t, double target, char *msg)
 {
     ark_events *ev = &a->ev;
     if (!(ev->t_g == t)) {
-        sunrealtype g[GEAR_MESH_N_INDICATORS] = {0};
+        sunrealtype g[ARK_EVENT_N] = {0};
         (void)root_g(t, a->y, g, &a->d);
     }
     if (!ev->outside) {

@@ -48,16 +48,17 @@ typedef struct ark_energy {
  * inside the piece: a root is leaving it), and at a root the step that
  * found it is taken again from its start to the root, the piece switched
  * there and ARKode reset: no step has stages of two pieces. */
+#define ARK_EVENT_N (GEAR_MESH_N_INDICATORS + 2) /* + the flanks' forces */
 typedef struct ark_events {
     int on;
     int muted; /* the root functions held positive (the step redone) */
     int n_g;   /* root functions handed to ARKode */
-    int idx[GEAR_MESH_N_INDICATORS];  /* the indicator of each */
-    int sign[GEAR_MESH_N_INDICATORS]; /* by indicator: its sign in the piece */
-    int piece;                        /* the frozen piece (GEAR_PIECE_*) */
-    int outside;                      /* at t_g a root function was negative */
-    double t_g; /* the last time the root functions were evaluated */
-    double t_n; /* the start of ARKode's last step */
+    int idx[ARK_EVENT_N];  /* the indicator of each */
+    int sign[ARK_EVENT_N]; /* by indicator: its sign in the piece */
+    int piece;             /* the frozen piece (GEAR_PIECE_*) */
+    int outside;           /* at t_g a root function was negative */
+    double t_g;            /* the last time the root functions were evaluated */
+    double t_n;            /* the start of ARKode's last step */
     double y_n[GEAR_NX];
     long roots, guards; /* piece changes at roots; found at a step's end */
 } ark_events;

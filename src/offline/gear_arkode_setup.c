@@ -29,9 +29,14 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
         memcpy(d->en->y[k], yc, sizeof d->en->y[k]);
     }
     yc[GEAR_X_TH1] += d->th1_hi + d->th1_lo; /* theta1 as the core has it */
+    /* and w1 (the mesh's relative damping reads w2 = w1 - v1; nothing
+     * else in the derivatives but theta1' does) */
+    yc[GEAR_X_W1] += d->w1_hi + d->w1_lo;
     gear_model_torques(d->m, (gear_time)t, d->t_seg, &tin, &tout);
     gear_model_deriv(d->m, yc, tin, tout, N_VGetArrayPointer(ydot));
-    /* y[4] is w1 less the base (see the state mapping): theta1' = w1 */
+    /* y[4] is w1 less the base (see the state mapping): theta1' = w1, the
+     * base added to y[4] as before (compensated parts first) */
+    NV_Ith_S(ydot, GEAR_X_TH1) = N_VGetArrayPointer(y)[GEAR_X_W1];
     NV_Ith_S(ydot, GEAR_X_TH1) += d->w1_lo + d->w1_hi;
     return 0;
 }

@@ -408,6 +408,55 @@ START_TEST(phase_and_contact_changes)
 }
 END_TEST
 
+/* mesh_damping = relative (the damping on d' - e', e' read from
+ * w2 = w1 - v1): the RHS handed the core w1 less its base (the state
+ * mapping), so the damping force was off; 4.5e-3 from rk4 before, 6.2e-10
+ * now (5 ms, rk4 at dt = 1e-7 s). */
+START_TEST(relative_damping_sees_w1)
+{
+    static const char *const set[] = {"mesh_damping=relative",
+                                      "backlash_damping=contact", "t_end=0.005",
+                                      "output_dt=1e-5", "dt=1e-7"};
+    gear_stats st;
+    size_t rows = 0;
+    const double e = ks_pair(set, 5, 4, &rows, &st);
+    printf("arkode vs rk4 dt 1e-7, relative mesh damping: %.3e\n", e);
+    ck_assert_msg(e <= 1e-8, "%.3e", e);
+}
+END_TEST
+
+/* separation = force (a flank in contact while its force is compressive:
+ * two more indicators, the flanks' forces), with the square wave, the
+ * crack and the relative damping: 9.9e-12 from rk4 at dt = 1e-7 s; at
+ * rtol 1e-11, where boundaries that meet at one time once made the piece
+ * go back and forth at one point (ARK_TOO_MUCH_WORK), 1.1e-11 (without
+ * the relative damping). */
+START_TEST(force_separation_changes)
+{
+    static const char *const set[] = {
+        "separation=force",      "kmb_single=4e8",
+        "kmb_double=6e8",        "contact_ratio=1.6",
+        "crack_depth=0.3",       "crack_tooth=3",
+        "t_end=0.005",           "output_dt=1e-5",
+        "mesh_damping=relative", "dt=1e-7"};
+    static const char *const tight[] = {"separation=force", "kmb_single=4e8",
+                                        "kmb_double=6e8",   "contact_ratio=1.6",
+                                        "crack_depth=0.3",  "crack_tooth=3",
+                                        "t_end=0.005",      "output_dt=1e-5",
+                                        "rtol=1e-11",       "dt=1e-7"};
+    gear_stats st;
+    size_t rows = 0;
+    double e = ks_pair(set, 10, 9, &rows, &st);
+    printf("arkode vs rk4 dt 1e-7, separation = force: %.3e (%s)\n", e,
+           st.desc);
+    ck_assert_msg(e <= 1e-9, "%.3e", e);
+    ck_assert_ptr_nonnull(strstr(st.desc, "restarted at "));
+    e = ks_pair(tight, 10, 9, &rows, &st);
+    printf("arkode rtol 1e-11 vs rk4 dt 1e-7, separation = force: %.3e\n", e);
+    ck_assert_msg(e <= 1e-9, "%.3e", e);
+}
+END_TEST
+
 /* ------------------------------------------------------- gearc end to end */
 
 static char dir[256];
@@ -625,6 +674,8 @@ static Suite *offline_suite(void)
     tcase_add_test(tc, stiff_mesh_implicit_is_cheap);
     tcase_add_test(tc, backlash_contact_damping_runs);
     tcase_add_test(tc, phase_and_contact_changes);
+    tcase_add_test(tc, relative_damping_sees_w1);
+    tcase_add_test(tc, force_separation_changes);
     suite_add_tcase(s, tc);
     tcase_add_checked_fixture(cli, setup, teardown);
     tcase_set_timeout(cli, 300);

@@ -14,6 +14,10 @@
 #include "gear_run.h"
 
 #define GEAR_EX_NZ 6
+/* y of a block (gear_solve_exact_block.c): z, r, 1, two per varying torque */
+#define GEAR_EX_NY (GEAR_EX_NZ + 2 + 4)
+/* The profile's own 2 pi (gear_profile.c) */
+#define GEAR_TWO_PI 6.283185307179586476925286766559
 
 /* The block's variables in gear_x_index order, the rates last three. */
 extern const int gear_ex_z_of[GEAR_EX_NZ];
@@ -79,10 +83,35 @@ typedef struct ex_model {
     ex_piece pc;            /* ramps: the open piece */
 } ex_model;
 
+/* A block of steps' five forms in y, as pairs i <= j (the nonzero ones),
+ * coef[pair][term], the sixth zero (gear_solve_exact_block.c). */
+#define GEAR_EX_NT 6
+typedef struct ex_block {
+    int np;
+    unsigned char pi[GEAR_EX_NY * (GEAR_EX_NY + 1) / 2];
+    unsigned char pj[GEAR_EX_NY * (GEAR_EX_NY + 1) / 2];
+    double coef[GEAR_EX_NY * (GEAR_EX_NY + 1) / 2][GEAR_EX_NT];
+} ex_block;
+
+/* The run block by block: y's layout, the blocks (len[0] steps, and the
+ * rest of a row, len[1]), the sines' phases. */
+typedef struct ex_rows {
+    int on, ny, r, one, at[2], kind[2], anchor;
+    long double omega[2];
+    double pc[GEAR_EX_NZ][GEAR_EX_NY]; /* w = z - pc y (the centre) */
+    uint64_t len[2];
+    ex_block b[2];
+    double rot[2][2][2]; /* [block][channel]: cos, sin of omega len h */
+    double sc[2][2];     /* [channel]: sin, cos of the phase */
+} ex_rows;
+
 /* Shared by gear_solve_exact_profile.c (the set-up, the run) and
  * gear_solve_exact_pieces.c (the terms). */
 int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e);
 void gear_ex_moments(const exact_energy *e, double tau, ex_moments *o);
+void gear_ex_moments_ld(const exact_energy *e, double tau,
+                        long double E[GEAR_EX_NZ][GEAR_EX_NZ],
+                        long double N[3][GEAR_EX_NZ][GEAR_EX_NZ]);
 /* int_0^S a(s) b(s) ds, coefficients by power; tq[n] = S^(n+1) / (n+1) */
 double gear_ex_pint(const double *a, int na, const double *b, int nb,
                     const double *tq);
@@ -96,6 +125,13 @@ double gear_ex_state_z(const ex_model *x, const gear_state *s,
 void gear_ex_step_curved(ex_model *x, gear_discrete *ds);
 void gear_ex_ramps_start(ex_model *x, const gear_discrete *ds);
 void gear_ex_step_ramps(ex_model *x, gear_discrete *ds);
+/* The block path (a sine among the torques): rw for steps of h, rows of
+ * per_row steps (0, or -1: the step-by-step path), and one row's steps
+ * with their terms. */
+int gear_ex_rows_init(ex_rows *rw, const ex_model *x, double h,
+                      uint64_t per_row);
+void gear_ex_rows_advance(ex_model *x, ex_rows *rw, gear_discrete *ds,
+                          uint64_t per_row);
 /* The terms from 0 to the stepper's current point (q[0..4]). */
 void gear_ex_terms_now(const ex_model *x, const gear_discrete *ds, double q[5]);
 
@@ -105,5 +141,10 @@ int gear_ex_profile_ready(const gear_run *r, const exact_energy *e);
 int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
                            gear_row_sink sink, void *ctx, gear_stats *st,
                            char *msg);
+/* The same; blocks = 0: a sine step by step (tests/host/test_exact_blocks.c
+ * holds the blocks against it). */
+int gear_ex_solve_profiles_by(const gear_run *r, const exact_energy *e,
+                              int blocks, gear_row_sink sink, void *ctx,
+                              gear_stats *st, char *msg);
 
 #endif /* GEAR_EXACT_ENERGY_INTERNAL_H */

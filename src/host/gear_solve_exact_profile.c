@@ -81,10 +81,11 @@ static void mat_mul_add(ld M[NZ][NZ], ld a[NZ][NZ], ld b[NZ][NZ],
 /* The moments for tau, on the balanced block (the time in units of
  * 1 / sigma), then unscaled: A = sigma S Ah S^-1, so N_k(A) =
  * S N_k(sigma Ah) S^-1. */
-void gear_ex_moments(const exact_energy *e, double tau, ex_moments *o)
+void gear_ex_moments_ld(const exact_energy *e, double tau, ld Eo[NZ][NZ],
+                        ld No[3][NZ][NZ])
 {
     ld X[NZ][NZ], T[NZ][NZ], U[NZ][NZ], E[NZ][NZ], N[3][NZ][NZ];
-    ld N0[NZ][NZ], N1[NZ][NZ], N2[NZ][NZ], t = (ld)tau, a, b;
+    ld N0[NZ][NZ], N1[NZ][NZ], N2[NZ][NZ], t = (ld)tau, a;
     int i, j, n, k, sq = 0;
     while (t * (ld)e->sigma > 0.25L && sq < 200) {
         t *= 0.5L;
@@ -146,14 +147,28 @@ void gear_ex_moments(const exact_energy *e, double tau, ex_moments *o)
         t *= 2.0L;
     }
     /* back to the unscaled variables and time: z = S zhat, s = shat */
-    o->tau = tau;
     for (i = 0; i < NZ; ++i) {
         for (j = 0; j < NZ; ++j) {
             a = (ld)e->scale[i] / (ld)e->scale[j];
-            o->E[i][j] = (double)(E[i][j] * a);
+            Eo[i][j] = E[i][j] * a;
             for (k = 0; k < 3; ++k) {
-                b = N[k][i][j] * a;
-                o->N[k][i][j] = (double)b;
+                No[k][i][j] = N[k][i][j] * a;
+            }
+        }
+    }
+}
+
+void gear_ex_moments(const exact_energy *e, double tau, ex_moments *o)
+{
+    ld E[NZ][NZ], N[3][NZ][NZ];
+    int i, j, k;
+    gear_ex_moments_ld(e, tau, E, N);
+    o->tau = tau;
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            o->E[i][j] = (double)E[i][j];
+            for (k = 0; k < 3; ++k) {
+                o->N[k][i][j] = (double)N[k][i][j];
             }
         }
     }
@@ -349,7 +364,15 @@ int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
                            gear_row_sink sink, void *ctx, gear_stats *st,
                            char *msg)
 {
+    return gear_ex_solve_profiles_by(r, e, 1, sink, ctx, st, msg);
+}
+
+int gear_ex_solve_profiles_by(const gear_run *r, const exact_energy *e,
+                              int blocks, gear_row_sink sink, void *ctx,
+                              gear_stats *st, char *msg)
+{
     ex_model x; /* 8 KB: host stack; no state kept (threads) */
+    ex_rows rows;
     gear_discrete ds;
     uint64_t per_row, k, i;
     double d0 = 0.0;
@@ -360,13 +383,19 @@ int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
     if (gear_exact_stepper(r, &ds, &per_row, st, msg) != 0) {
         return 1;
     }
+    rows.on = 0;
     if (x.ramps) {
         gear_ex_ramps_start(&x, &ds);
     } else {
         gear_ex_moments(e, (double)ds.c.h_r, &x.mh);
+        if (blocks) {
+            (void)gear_ex_rows_init(&rows, &x, (double)ds.c.h_r, per_row);
+        }
     }
     for (k = 0; k < r->n_rows; ++k) {
-        if (k > 0) {
+        if (k > 0 && rows.on) {
+            gear_ex_rows_advance(&x, &rows, &ds, per_row);
+        } else if (k > 0) {
             for (i = 0; i < per_row; ++i) {
                 if (x.ramps) {
                     gear_ex_step_ramps(&x, &ds);
@@ -408,6 +437,14 @@ int gear_ex_solve_profiles(const gear_run *r, const exact_energy *e,
 {
     (void)e;
     return gear_solve_exact(r, sink, ctx, st, msg);
+}
+
+int gear_ex_solve_profiles_by(const gear_run *r, const exact_energy *e,
+                              int blocks, gear_row_sink sink, void *ctx,
+                              gear_stats *st, char *msg)
+{
+    (void)blocks;
+    return gear_ex_solve_profiles(r, e, sink, ctx, st, msg);
 }
 
 #endif

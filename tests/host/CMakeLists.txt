@@ -34,3 +34,12 @@ gear_check_test(test_tvms SOURCES test_tvms.c LIBS gear_host)
 # gear_init_read_row, init_from = FILE.csv ROW)
 gear_check_test(test_init SOURCES test_init.c ${GEAR_TEST_SUPPORT}/test_suite.c
   LIBS gear_host)
+# test_exact_blocks: --solver exact --summary with a sine torque, the terms
+# block by block (gear_solve_exact_block.c) against the step-by-step closed
+# form at every row (corners, long and one-step rows, sine loads, phases)
+# (and the blocks' balance at every row, when src/analysis is built)
+if(TARGET gear_analysis)
+  gear_check_test(test_exact_blocks SOURCES test_exact_blocks.c LIBS gear_analysis)
+else()
+  gear_check_test(test_exact_blocks SOURCES test_exact_blocks.c LIBS gear_host)
+endif()

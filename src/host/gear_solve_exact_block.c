@@ -1,0 +1,593 @@
+/*
+ * gear_solve_exact_block.c - the exact solver's --summary with a sine
+ * torque (or sines, ramps and constants mixed), block by block
+ * (gear_exact_energy_internal.h; the step-by-step terms are in
+ * gear_solve_exact_pieces.c, the run in gear_solve_exact_profile.c).
+ *
+ * Over a step the terms of gear_solve_exact_pieces.c (step_piece) are
+ * quadratic forms in y = (w, r, 1, channels): w = z - p0 at the block's
+ * start (z the vibration block, p0 the first step's particular solution,
+ * linear in the channels: the split of step_piece, so no more cancels
+ * here than there), r = w1 - k.v, and per time-varying torque two numbers that
+ * fix it over the block: a sine's (sin, cos) of its phase at the block's start
+ * (T = offset + amp (S cos ws + C sin ws)), a ramp's value and slope there
+ * (T = U + B s); a constant torque is part of the 1. The step's inputs,
+ * its particular solution, w = z - p, the moments M_k = N_k w and the end
+ * point E w + p(h) are all linear in y, so each term is y^T Q_i y, and the
+ * next step's y is L y (the sine's pair rotated, the ramp's value moved
+ * on). A block of K steps then has the forms W_i = sum_n (L^n)^T Q_i L^n
+ * (doubling: W_(a+b) = W_a + L_a^T W_b L_a), built once in long double
+ * with the step's moments in long double: a block of the run costs five
+ * quadratic forms in y from the run's own point at its start (the sines'
+ * phases by rotation, anchored every 16 blocks with the profile's own
+ * formula), nothing a step. Each block starts again from the run's point,
+ * so its terms are those of the exact solution through the stepper's
+ * sample polynomials (a quadratic through start, midpoint and end for a
+ * sine) from that point, as step_piece's; they differ from the step-by-step
+ * ones by rounding. Blocks are at most 64 steps and end on the rows; a
+ * block with a profile corner inside (or a part of a step) goes step by
+ * step (gear_ex_step_curved).
+ */
+#include "gear_exact_energy_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+#if GEAR_NQ >= 6
+
+#define NZ GEAR_EX_NZ
+#define NY GEAR_EX_NY
+#define BLOCK_MAX 64u
+#define ANCHOR_EVERY 16
+
+typedef long double ld;
+
+/* A run of steps: its map y -> y and its forms (not symmetric). */
+typedef struct blk {
+    ld L[NY][NY];
+    ld W[5][NY][NY];
+} blk;
+
+/* One step's set-up: the step's moments, D_j = P_j - E^T P_j E. */
+typedef struct step_set {
+    const ex_model *x;
+    const ex_rows *rw;
+    ld h, tq[7], E[NZ][NZ], N[3][NZ][NZ], D[3][NZ][NZ];
+    ld pc[NZ][NY]; /* z = y_w + pc y: the centre */
+} step_set;
+
+/* Q += w a b^T */
+static void prod(ld Q[NY][NY], int ny, ld w, const ld *a, const ld *b)
+{
+    int i, j;
+    for (i = 0; i < ny; ++i) {
+        const ld wa = w * a[i];
+        if (wa != 0.0L) {
+            for (j = 0; j < ny; ++j) {
+                Q[i][j] += wa * b[j];
+            }
+        }
+    }
+}
+
+/* y += w v */
+static void axpy(ld *y, int ny, ld w, const ld *v)
+{
+    int i;
+    for (i = 0; i < ny; ++i) {
+        y[i] += w * v[i];
+    }
+}
+
+/* Torque channel c at local time s of a block, as a form in y. */
+static void chan_at(const ex_rows *rw, const gear_profile *p, int c, ld s,
+                    ld *out)
+{
+    const int at = rw->at[c];
+    memset(out, 0, sizeof(ld) * NY);
+    switch (rw->kind[c]) {
+    case GEAR_PROFILE_SINE:
+        out[rw->one] = (ld)p->offset;
+        out[at] = (ld)p->amp * cosl(rw->omega[c] * s);
+        out[at + 1] = (ld)p->amp * sinl(rw->omega[c] * s);
+        break;
+    case GEAR_PROFILE_PWL:
+        out[at] = 1.0L;
+        out[at + 1] = s;
+        break;
+    default: out[rw->one] = (ld)p->value; break;
+    }
+}
+
+/* The step's input polynomials u = a + b s + c s^2 (Tin, Tout, 1) from its
+ * three samples, as profile_step and piece_inputs take them. */
+static void step_inputs(const step_set *ss, ld a[3][NY], ld b[3][NY],
+                        ld c[3][NY])
+{
+    const ex_rows *rw = ss->rw;
+    const gear_profile *pr[2] = {&ss->x->m->tin, &ss->x->m->tout};
+    const ld h = ss->h, ih = 1.0L / h;
+    ld u0[NY], um[NY], u1[NY];
+    int k, i;
+    for (k = 0; k < 2; ++k) {
+        chan_at(rw, pr[k], k, 0.0L, u0);
+        chan_at(rw, pr[k], k, 0.5L * h, um);
+        chan_at(rw, pr[k], k, h, u1);
+        for (i = 0; i < NY; ++i) {
+            const ld dd = ss->x->sine ? (u0[i] - 2.0L * um[i]) + u1[i] : 0.0L;
+            a[k][i] = u0[i];
+            b[k][i] = ((u1[i] - u0[i]) - 2.0L * dd) * ih;
+            c[k][i] = 2.0L * dd * ih * ih;
+        }
+    }
+    memset(a[2], 0, sizeof a[2]);
+    memset(b[2], 0, sizeof b[2]);
+    memset(c[2], 0, sizeof c[2]);
+    a[2][rw->one] = 1.0L;
+}
+
+/* p_k (z rows) = - A^-(k+1) sums, as step_piece */
+static void step_particular(const step_set *ss, ld a[3][NY], ld b[3][NY],
+                            ld c[3][NY], ld p[3][NZ][NY])
+{
+    const ex_model *x = ss->x;
+    int i, l;
+    for (i = 0; i < NZ; ++i) {
+        const double *G0 = x->G[0][i], *G1 = x->G[1][i], *G2 = x->G[2][i];
+        for (l = 0; l < NY; ++l) {
+            const ld c1 = (ld)G0[0] * c[0][l] + (ld)G0[1] * c[1][l];
+            const ld c2 = (ld)G1[0] * c[0][l] + (ld)G1[1] * c[1][l];
+            const ld c3 = (ld)G2[0] * c[0][l] + (ld)G2[1] * c[1][l];
+            const ld b1 = (ld)G0[0] * b[0][l] + (ld)G0[1] * b[1][l];
+            const ld b2 = (ld)G1[0] * b[0][l] + (ld)G1[1] * b[1][l];
+            const ld a1 =
+                (ld)G0[0] * a[0][l] + (ld)G0[1] * a[1][l] + (ld)G0[2] * a[2][l];
+            p[2][i][l] = -c1;
+            p[1][i][l] = -2.0L * c2 - b1;
+            p[0][i][l] = (-2.0L * c3 - b2) - a1;
+        }
+    }
+}
+
+/* The dissipations' forms (terms 2, 4, 3 for v1, vd, v2). */
+static void step_dissipation(const step_set *ss, blk *o, ld w0[NZ][NY],
+                             ld p[3][NZ][NY], ld M[3][NZ][NY])
+{
+    static const int term[3] = {2, 4, 3};
+    const gear_params *pa = ss->x->m->p;
+    const ld wt[3] = {(ld)pa->qc, (ld)pa->qmb, (ld)pa->qc};
+    const int ny = ss->rw->ny;
+    ld t[NY];
+    int j, a, b, k, l;
+    for (j = 0; j < 3; ++j) {
+        const int zi = 3 + j;
+        ld(*Q)[NY] = o->W[term[j]];
+        for (a = 0; a < NZ; ++a) {
+            memset(t, 0, sizeof t);
+            for (b = 0; b < NZ; ++b) {
+                axpy(t, ny, ss->D[j][a][b], w0[b]);
+            }
+            prod(Q, ny, wt[j], w0[a], t);
+        }
+        for (k = 0; k < 3; ++k) {
+            prod(Q, ny, 2.0L * wt[j], p[k][zi], M[k][zi]);
+            for (l = 0; l < 3; ++l) {
+                prod(Q, ny, wt[j] * ss->tq[k + l], p[k][zi], p[l][zi]);
+            }
+        }
+    }
+}
+
+/* The works' forms (terms 0, 1): int T w1 = int T r + k . int T v, and
+ * w4 = R w1 + c4 . v; rp: r's polynomial. */
+static void step_works(const step_set *ss, blk *o, ld T3[3][3][NY],
+                       ld rp[4][NY], ld p[3][NZ][NY], ld M[3][NZ][NY])
+{
+    const ex_model *x = ss->x;
+    const int ny = ss->rw->ny;
+    int l, i, j, k, m;
+    for (l = 0; l < 2; ++l) {
+        const ld wr = l == 0 ? 1.0L : -(ld)x->R;
+        ld(*Q)[NY] = o->W[l];
+        for (i = 0; i < 3; ++i) {
+            for (j = 0; j < 4; ++j) {
+                prod(Q, ny, wr * ss->tq[i + j], T3[i][l], rp[j]);
+            }
+        }
+        for (j = 0; j < 3; ++j) {
+            const int zi = 3 + j;
+            const ld wj =
+                l == 0 ? (ld)x->k[j] : -((ld)x->R * (ld)x->k[j] + (ld)x->c4[j]);
+            for (k = 0; k < 3; ++k) {
+                prod(Q, ny, wj, T3[k][l], M[k][zi]);
+                for (m = 0; m < 3; ++m) {
+                    prod(Q, ny, wj * ss->tq[k + m], T3[k][l], p[m][zi]);
+                }
+            }
+        }
+    }
+}
+
+/* The map to the next step's y. */
+static void step_map(const step_set *ss, blk *o, ld wt[NZ][NY], ld p[3][NZ][NY],
+                     ld rp[4][NY])
+{
+    const ex_rows *rw = ss->rw;
+    const ld h = ss->h;
+    int i, l, c, m;
+    memset(o->L, 0, sizeof o->L);
+    for (l = 0; l < rw->ny; ++l) {
+        o->L[rw->r][l] =
+            rp[0][l] + h * (rp[1][l] + h * (rp[2][l] + h * rp[3][l]));
+    }
+    o->L[rw->one][rw->one] = 1.0L;
+    for (c = 0; c < 2; ++c) {
+        const int at = rw->at[c];
+        if (rw->kind[c] == GEAR_PROFILE_SINE) {
+            const ld co = cosl(rw->omega[c] * h), si = sinl(rw->omega[c] * h);
+            o->L[at][at] = co;
+            o->L[at][at + 1] = si;
+            o->L[at + 1][at] = -si;
+            o->L[at + 1][at + 1] = co;
+        } else if (rw->kind[c] == GEAR_PROFILE_PWL) {
+            o->L[at][at] = 1.0L;
+            o->L[at][at + 1] = h;
+            o->L[at + 1][at + 1] = 1.0L;
+        }
+    }
+    for (i = 0; i < NZ; ++i) { /* w' = z' - pc y' */
+        for (l = 0; l < rw->ny; ++l) {
+            ld s = wt[i][l] + (p[0][i][l] + h * (p[1][i][l] + h * p[2][i][l]));
+            for (m = NZ + 1; m < rw->ny; ++m) {
+                s -= ss->pc[i][m] * o->L[m][l];
+            }
+            o->L[i][l] = s;
+        }
+    }
+}
+
+/* One whole step from y: its forms and map. */
+static void one_step(const step_set *ss, blk *o)
+{
+    const ex_model *x = ss->x;
+    const ex_rows *rw = ss->rw;
+    const int ny = rw->ny;
+    ld a[3][NY], b[3][NY], c[3][NY], p[3][NZ][NY], w0[NZ][NY], wt[NZ][NY];
+    ld M[3][NZ][NY], rp[4][NY], T3[3][3][NY];
+    int i, j, l;
+    memset(o, 0, sizeof *o);
+    step_inputs(ss, a, b, c);
+    step_particular(ss, a, b, c, p);
+    for (i = 0; i < NZ; ++i) { /* w0 = z - p0, z = y_w + pc y */
+        for (l = 0; l < NY; ++l) {
+            w0[i][l] = ss->pc[i][l] - p[0][i][l];
+        }
+        w0[i][i] += 1.0L;
+    }
+    memset(M, 0, sizeof M);
+    memset(wt, 0, sizeof wt);
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            for (l = 0; l < 3; ++l) {
+                axpy(M[l][i], ny, ss->N[l][i][j], w0[j]);
+            }
+            axpy(wt[i], ny, ss->E[i][j], w0[j]);
+        }
+    }
+    step_dissipation(ss, o, w0, p, M);
+    memset(rp, 0, sizeof rp);
+    rp[0][rw->r] = 1.0L;
+    for (l = 0; l < NY; ++l) {
+        rp[1][l] = (ld)x->rr[0] * a[0][l] + (ld)x->rr[1] * a[1][l] +
+                   (ld)x->rr[2] * a[2][l];
+        rp[2][l] = 0.5L * ((ld)x->rr[0] * b[0][l] + (ld)x->rr[1] * b[1][l]);
+        rp[3][l] = ((ld)x->rr[0] * c[0][l] + (ld)x->rr[1] * c[1][l]) / 3.0L;
+    }
+    memcpy(T3[0], a, sizeof T3[0]);
+    memcpy(T3[1], b, sizeof T3[1]);
+    memcpy(T3[2], c, sizeof T3[2]);
+    step_works(ss, o, T3, rp, p, M);
+    step_map(ss, o, wt, p, rp);
+}
+
+/* o = a then b: W = W_a + L_a^T W_b L_a, L = L_b L_a */
+static void compose(const blk *a, const blk *b, blk *o, int ny)
+{
+    ld T[NY][NY];
+    int t, i, j, k;
+    for (t = 0; t < 5; ++t) {
+        for (i = 0; i < ny; ++i) { /* T = W_b L_a */
+            for (j = 0; j < ny; ++j) {
+                ld s = 0.0L;
+                for (k = 0; k < ny; ++k) {
+                    s += b->W[t][i][k] * a->L[k][j];
+                }
+                T[i][j] = s;
+            }
+        }
+        for (i = 0; i < ny; ++i) {
+            for (j = 0; j < ny; ++j) {
+                ld s = a->W[t][i][j];
+                for (k = 0; k < ny; ++k) {
+                    s += a->L[k][i] * T[k][j];
+                }
+                o->W[t][i][j] = s;
+            }
+        }
+    }
+    for (i = 0; i < ny; ++i) {
+        for (j = 0; j < ny; ++j) {
+            ld s = 0.0L;
+            for (k = 0; k < ny; ++k) {
+                s += b->L[i][k] * a->L[k][j];
+            }
+            o->L[i][j] = s;
+        }
+    }
+}
+
+/* The block of n steps from one (binary powers), as pairs i <= j. */
+static void block_of(const blk *one, uint64_t n, int ny, ex_block *out)
+{
+    blk base, res, tmp;
+    int i, j, t, first = 1;
+    memcpy(&base, one, sizeof base);
+    memset(&res, 0, sizeof res);
+    while (n > 0u) {
+        if (n & 1u) {
+            if (first) {
+                memcpy(&res, &base, sizeof res);
+                first = 0;
+            } else {
+                compose(&res, &base, &tmp, ny);
+                memcpy(&res, &tmp, sizeof res);
+            }
+        }
+        n >>= 1u;
+        if (n > 0u) {
+            compose(&base, &base, &tmp, ny);
+            memcpy(&base, &tmp, sizeof base);
+        }
+    }
+    out->np = 0;
+    for (i = 0; i < ny; ++i) {
+        for (j = i; j < ny; ++j) {
+            double cf[5];
+            int any = 0;
+            for (t = 0; t < 5; ++t) {
+                const ld v =
+                    i == j ? res.W[t][i][i] : res.W[t][i][j] + res.W[t][j][i];
+                cf[t] = (double)v;
+                any |= cf[t] != 0.0;
+            }
+            if (any) {
+                out->pi[out->np] = (unsigned char)i;
+                out->pj[out->np] = (unsigned char)j;
+                for (t = 0; t < 5; ++t) {
+                    out->coef[out->np][t] = cf[t];
+                }
+                ++out->np;
+            }
+        }
+    }
+}
+
+/* The step's moments in long double and D_j = P_j - E^T P_j E. */
+static void step_set_init(step_set *ss, const ex_model *x, const ex_rows *rw,
+                          double h)
+{
+    int j, a, b, k, l;
+    ld p = 1.0L;
+    ss->x = x;
+    ss->rw = rw;
+    ss->h = (ld)h;
+    for (j = 0; j < 7; ++j) {
+        p *= ss->h;
+        ss->tq[j] = p / (ld)(j + 1);
+    }
+    gear_ex_moments_ld(x->e, h, ss->E, ss->N);
+    for (j = 0; j < 3; ++j) {
+        for (a = 0; a < NZ; ++a) {
+            for (b = 0; b < NZ; ++b) {
+                ld s = (ld)x->Pu[j][a][b];
+                for (k = 0; k < NZ; ++k) {
+                    for (l = 0; l < NZ; ++l) {
+                        s -= ss->E[k][a] * (ld)x->Pu[j][k][l] * ss->E[l][b];
+                    }
+                }
+                ss->D[j][a][b] = s;
+            }
+        }
+    }
+}
+
+/* The channels' places in y; 0, or -1 when a torque is of a kind this
+ * does not take. */
+static int rows_layout(const ex_model *x, ex_rows *rw)
+{
+    const gear_profile *pr[2] = {&x->m->tin, &x->m->tout};
+    int c;
+    rw->r = NZ;
+    rw->one = NZ + 1;
+    rw->ny = NZ + 2;
+    for (c = 0; c < 2; ++c) {
+        const gear_profile *p = pr[c];
+        rw->kind[c] = (int)p->kind;
+        rw->at[c] = 0;
+        rw->omega[c] = 0.0L;
+        if (p->kind == GEAR_PROFILE_SINE) {
+            rw->omega[c] = (ld)(GEAR_TWO_PI * (double)p->freq_hz);
+        } else if (p->kind == GEAR_PROFILE_CONST) {
+            continue;
+        } else if (p->kind != GEAR_PROFILE_PWL || p->n == 0u) {
+            return -1;
+        }
+        rw->at[c] = rw->ny;
+        rw->ny += 2;
+    }
+    return 0;
+}
+
+/* The centre: the first step's p0, in double (y is formed with it) and
+ * the same values in the builder. */
+static void rows_centre(step_set *ss, ex_rows *rw)
+{
+    ld a[3][NY], b[3][NY], c[3][NY], p[3][NZ][NY];
+    int i, l;
+    step_inputs(ss, a, b, c);
+    step_particular(ss, a, b, c, p);
+    for (i = 0; i < NZ; ++i) {
+        for (l = 0; l < NY; ++l) {
+            rw->pc[i][l] = l > NZ ? (double)p[0][i][l] : 0.0;
+            ss->pc[i][l] = (ld)rw->pc[i][l];
+        }
+    }
+}
+
+int gear_ex_rows_init(ex_rows *rw, const ex_model *x, double h,
+                      uint64_t per_row)
+{
+    step_set ss;
+    blk one;
+    int b, c;
+    memset(rw, 0, sizeof *rw);
+    if (per_row == 0u || rows_layout(x, rw) != 0) {
+        return -1;
+    }
+    rw->len[0] = per_row < BLOCK_MAX ? per_row : BLOCK_MAX;
+    rw->len[1] = per_row % rw->len[0];
+    step_set_init(&ss, x, rw, h);
+    rows_centre(&ss, rw);
+    one_step(&ss, &one);
+    for (b = 0; b < 2; ++b) {
+        if (rw->len[b] > 0u) {
+            block_of(&one, rw->len[b], rw->ny, &rw->b[b]);
+        }
+        for (c = 0; c < 2; ++c) {
+            const ld ang = rw->omega[c] * (ld)h * (ld)rw->len[b];
+            rw->rot[b][c][0] = (double)cosl(ang);
+            rw->rot[b][c][1] = (double)sinl(ang);
+        }
+    }
+    rw->on = 1;
+    return 0;
+}
+
+/* (U, B) of a ramp at t on the piece of t_seg: gear_profile_eval's. */
+static void pwl_at(const gear_profile *p, gear_time t, gear_time t_seg,
+                   double *U, double *B)
+{
+    size_t lo = 0, hi = p->n;
+    while (hi - lo > 1) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (p->t[mid] <= t_seg) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    if (t_seg < p->t[0] || lo + 1 >= p->n) {
+        *U = (double)(t_seg < p->t[0] ? p->v[0] : p->v[p->n - 1]);
+        *B = 0.0;
+        return;
+    }
+    *U = (double)(p->v[lo] + p->slope[lo] * (gear_real)(t - p->t[lo]));
+    *B = (double)p->slope[lo];
+}
+
+/* y at the block's start t (the run's point; the channels). */
+static void block_y(ex_model *x, ex_rows *rw, const gear_discrete *ds,
+                    gear_time t, int bi, double *y)
+{
+    const gear_profile *pr[2] = {&x->m->tin, &x->m->tout};
+    double z[NZ];
+    int i, c, m;
+    y[rw->r] = gear_ex_state_z(x, &ds->s, z);
+    y[rw->one] = 1.0;
+    for (c = 0; c < 2; ++c) {
+        const int at = rw->at[c];
+        if (rw->kind[c] == GEAR_PROFILE_SINE) {
+            if (rw->anchor == 0) {
+                const double arg =
+                    GEAR_TWO_PI * (double)pr[c]->freq_hz * (double)t +
+                    (double)pr[c]->phase_rad;
+                rw->sc[c][0] = sin(arg);
+                rw->sc[c][1] = cos(arg);
+            }
+            y[at] = rw->sc[c][0];
+            y[at + 1] = rw->sc[c][1];
+            { /* on to the block's end */
+                const double co = rw->rot[bi][c][0], si = rw->rot[bi][c][1];
+                const double s = rw->sc[c][0], k = rw->sc[c][1];
+                rw->sc[c][0] = s * co + k * si;
+                rw->sc[c][1] = k * co - s * si;
+            }
+        } else if (rw->kind[c] == GEAR_PROFILE_PWL) {
+            pwl_at(pr[c], t, t + (gear_time)(0.5 * (double)ds->c.h_r), &y[at],
+                   &y[at + 1]);
+        }
+    }
+    for (i = 0; i < NZ; ++i) { /* w = z - pc y */
+        double s = z[i];
+        for (m = NZ + 1; m < rw->ny; ++m) {
+            s -= rw->pc[i][m] * y[m];
+        }
+        y[i] = s;
+    }
+    rw->anchor = rw->anchor + 1 < ANCHOR_EVERY ? rw->anchor + 1 : 0;
+}
+
+/* The five forms of block b at y, added to the terms: the pairs' products
+ * once, the terms side by side (coef[pair][term], a sixth term zero). */
+static void block_terms(ex_model *x, const ex_block *b, const double *y,
+                        double q[GEAR_EX_NT])
+{
+    double acc[GEAR_EX_NT] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    int p;
+    for (p = 0; p < b->np; ++p) { /* unrolled: the terms in pairs (SSE2) */
+        const double yy = y[b->pi[p]] * y[b->pj[p]];
+        const double *cf = b->coef[p];
+        acc[0] += cf[0] * yy;
+        acc[1] += cf[1] * yy;
+        acc[2] += cf[2] * yy;
+        acc[3] += cf[3] * yy;
+        acc[4] += cf[4] * yy;
+        acc[5] += cf[5] * yy;
+    }
+    for (p = 0; p < GEAR_EX_NT; ++p) {
+        q[p] = acc[p];
+    }
+    for (p = 0; p < 5; ++p) {
+        gear_ex_add_term(x, p, q[p]);
+    }
+}
+
+void gear_ex_rows_advance(ex_model *x, ex_rows *rw, gear_discrete *ds,
+                          uint64_t per_row)
+{
+    uint64_t left = per_row, i;
+    while (left > 0u) {
+        const int bi = left >= rw->len[0] ? 0 : 1;
+        const uint64_t len = rw->len[bi];
+        const gear_time t = gear_discrete_time(ds);
+        const gear_time t_b =
+            ds->t0 + (gear_time)(ds->n + len) * (gear_time)ds->h;
+        const gear_time nc = gear_model_next_corner(x->m, t);
+        if (nc > t && nc < t_b) {
+            for (i = 0; i < len; ++i) {
+                gear_ex_step_curved(x, ds);
+            }
+            rw->anchor = 0;
+        } else {
+            double y[NY], q[GEAR_EX_NT];
+            block_y(x, rw, ds, t, bi, y);
+            block_terms(x, &rw->b[bi], y, q);
+            for (i = 0; i < len; ++i) {
+                gear_discrete_step(ds);
+            }
+        }
+        left -= len;
+    }
+}
+
+#endif

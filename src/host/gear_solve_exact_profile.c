@@ -393,10 +393,11 @@ int gear_ex_solve_profiles_by(const gear_run *r, const exact_energy *e,
         }
     }
     for (k = 0; k < r->n_rows; ++k) {
-        if (k > 0 && rows.on) {
-            gear_ex_rows_advance(&x, &rows, &ds, per_row);
-        } else if (k > 0) {
-            for (i = 0; i < per_row; ++i) {
+        if (k > 0) {
+            if (rows.on) {
+                gear_ex_rows_advance(&x, &rows, &ds, per_row);
+            }
+            for (i = 0; i < per_row && !rows.on; ++i) {
                 if (x.ramps) {
                     gear_ex_step_ramps(&x, &ds);
                 } else {

@@ -21,108 +21,28 @@
  *   by 1.5e-9 relative for the mesh damping at h = 1e-6 s, this rule by
  *   about 1e-13 (tools/tests/test_summary_energy.py).
  * - A step in which the mesh changes piece (the event stepper splits it at
- *   located crossings, where the integrands jump or kink) ends a stretch:
- *   it is redone from its start with the stage quadrature on (the core's
- *   substeps, each with its piece frozen: exact splitting), and the next
- *   stretch starts at its end. Such steps are found by a cheap hook that
- *   marks substeps with a frozen piece (no mesh evaluation), and by the
- *   piece of each point.
+ *   located crossings, where the integrands jump or kink) ends a stretch;
+ *   its terms are the stage quadrature of its substeps, each with its piece
+ *   frozen (exact splitting: the hook, which the core calls on those only,
+ *   quad_frozen_only, marks them), and the next stretch starts at its end.
  * Cost a step: the linear model's propagator, three products and sums;
- * the nonlinear mesh, one evaluation of the mesh (force and piece) at the
- * step's end in contact (none in the clearance's dead zone, where the
- * force needs no phase), against the six of the step itself and the stage
- * quadrature's eight more (damping on d' - e': one in the dead zone too).
+ * the nonlinear mesh, none of the mesh (the stepper's own evaluation of a
+ * plain step's end, gear_rk4.end_force and end_piece), nothing on the
+ * stages of a plain step.
  * Time-varying torques: on the points too, the works as T(t) w, the
  * stretches ended at the profiles' corners, a step with a corner inside
  * by its stage quadrature (profile_step, nl_step).
  */
 #include "gear_solve_energy.h"
 
-#include <math.h>
 #include <stdio.h>
-#include <string.h>
 
 #if GEAR_NQ >= 6
 
 #include "gear_solve_acc.h"
-#include "gear_solve_torque.h"
-
-/* ----------------------------------------------- the integrands */
-
-/* The works' integrands Tin w1 and -Tout w4 at y (gear_energy_integrands'
- * rates), or 0 with constant torques (their works come from the angles). */
-static void works_of(const gear_model *m, const gear_real *y, double tin,
-                     double tout, double w[2])
-{
-    const double w1 = (double)y[GEAR_X_W1];
-    const double w2 = w1 - (double)y[GEAR_X_V1];
-    const double w3 = m->rp_over_rg * w2 - (double)y[GEAR_X_VD] * m->inv_rg;
-    const double w4 = w3 - (double)y[GEAR_X_V2];
-    const int vary = !gear_fast_energy_points(m);
-    w[0] = vary ? tin * w1 : 0.0;
-    w[1] = vary ? -tout * w4 : 0.0;
-}
-
-/* The damping part F_d of the mesh force in piece (N): qmb d' where the
- * damping acts, as the force less the force at d' = 0 of
- * gear_energy_integrands (the piece does not depend on d'). With the
- * damping on d' - e' (mesh_damping = relative) the force's damping is
- * qmb (d' - e'), and the part that d' = 0 removes is still qmb d'. */
-static double damping_of(const gear_model *m, int piece, double vd)
-{
-    const int undamped = m->mesh.on &&
-                         (m->mesh.damp_contact || m->mesh.sep_force) &&
-                         (piece & GEAR_PIECE_DEAD) != 0;
-    return undamped ? 0.0 : (double)m->qmb * vd;
-}
-
-/* The stage quadrature of an event step's substeps (gear_model.quad's
- * order; the works are taken from the angles, 0 here): as
- * gear_energy_integrands, with one evaluation of the mesh instead of two
- * (F_d = qmb d' where the damping acts, from the piece: the frozen one of
- * a substep, else the state's). */
-static void stage_terms(const gear_model *m, const gear_real *y,
-                        gear_real tin_Nm, gear_real tout_Nm, gear_real *f)
-{
-    int piece = m->mesh.piece, i;
-    const double fm =
-        (double)(piece >= 0 ? gear_mesh_force_in_piece(m, y, piece)
-                            : gear_mesh_force_piece(m, y, &piece));
-    const double vd = (double)y[GEAR_X_VD];
-    const double fd = damping_of(m, piece, vd);
-    double w[2];
-    works_of(m, y, (double)tin_Nm, (double)tout_Nm, w);
-    f[0] = (gear_real)w[0];
-    f[1] = (gear_real)w[1];
-    f[2] = m->qc * y[GEAR_X_V1] * y[GEAR_X_V1];
-    f[3] = m->qc * y[GEAR_X_V2] * y[GEAR_X_V2];
-    f[4] = (gear_real)(fd * vd);
-    f[5] = (gear_real)((fm - fd) * vd);
-    for (i = 6; i < GEAR_NQ; ++i) {
-        f[i] = GEAR_R(0.0);
-    }
-}
+#include "gear_solve_terms.h"
 
 /* ------------------------------------------------- the linear model */
-
-/* The works' integrands at a point of time t (torques on the piece of
- * t_seg) into f[4], f[5]: as works_of; a constant torque needs no
- * evaluation. */
-static void point_works(const gear_model *m, const gear_real *x, gear_time t,
-                        gear_time t_seg, double f[GREG_F])
-{
-    const double w1 = (double)x[GEAR_X_W1];
-    const double w3 = m->rp_over_rg * (w1 - (double)x[GEAR_X_V1]) -
-                      (double)x[GEAR_X_VD] * m->inv_rg;
-    f[4] = (double)(m->tin.kind == GEAR_PROFILE_CONST
-                        ? m->tin.value
-                        : gear_profile_eval(&m->tin, t, t_seg)) *
-           w1;
-    f[5] = m->tout.kind == GEAR_PROFILE_CONST && m->tout.value == GEAR_R(0.0)
-               ? 0.0
-               : -(double)gear_profile_eval(&m->tout, t, t_seg) *
-                     (w3 - (double)x[GEAR_X_V2]);
-}
 
 /* A point of the linear model (F_d d' = qmb d'^2: the scale holds qmb;
  * the elastic work is exact), the works with the torques of t_seg's piece */
@@ -365,256 +285,6 @@ int gear_energy_rows_propagator(const gear_run *r, gear_discrete *ds,
     return 0;
 }
 
-/* ---------------------------------------------- the nonlinear mesh */
-
-/* The hook of the run: on the substeps taken with a frozen piece (those
- * of a step that the event stepper splits: the model it passes is its copy
- * with the piece frozen), the stage quadrature of the terms (stage_terms)
- * and a mark (1 a second added to q[0], the work of Tin: nl_change takes
- * the step's h off again); on a plain step nothing (no mesh evaluation:
- * those steps' terms come from the points). */
-static void event_terms(const gear_model *m, const gear_real *y,
-                        gear_real tin_Nm, gear_real tout_Nm, gear_real *f)
-{
-    int i;
-    if (m->mesh.piece >= 0) {
-        stage_terms(m, y, tin_Nm, tout_Nm, f);
-        f[0] += GEAR_R(1.0);
-        return;
-    }
-    for (i = 0; i < GEAR_NQ; ++i) {
-        f[i] = GEAR_R(0.0);
-    }
-}
-
-/* The integrands at a point and its piece: one evaluation of the mesh,
- * or in a known piece (known >= 0) as gear_mesh_force_in_piece (none in
- * the clearance's dead zone). */
-static inline int point_terms(const gear_model *m, const gear_real *x,
-                              int known, double f[GREG_F])
-{
-    int piece = known;
-    const double fm =
-        (double)(known >= 0 ? gear_mesh_force_in_piece(m, x, known)
-                            : gear_mesh_force_piece(m, x, &piece));
-    const double vd = (double)x[GEAR_X_VD];
-    const double fd = damping_of(m, piece, vd);
-    f[0] = (double)x[GEAR_X_V1] * (double)x[GEAR_X_V1];
-    f[1] = (double)x[GEAR_X_V2] * (double)x[GEAR_X_V2];
-    f[2] = fd * vd;
-    f[3] = (fm - fd) * vd;
-    f[4] = f[5] = 0.0; /* constant torques: the works from the angles */
-    return piece;
-}
-
-/* The nonlinear run: the stepper, its two models, the terms. */
-typedef struct nl_run {
-    gear_rk4 rk, before;
-    gear_model m_mark; /* the stage quadrature on event steps only */
-    gear_model m_full; /* the stage quadrature throughout (a redo) */
-    energy_acc a;
-    double sum[GREG_F]; /* the points of the row so far */
-    uint64_t n_sum;
-    int piece;      /* of the open stretch */
-    int dead_known; /* the dead zone's force needs no evaluation */
-    long changes, grazed;
-    point_torque tq[2]; /* Tin, Tout at the points (time-varying torques) */
-} nl_run;
-
-/* Points summed in nl_step into the open stretch. */
-static void nl_flush(nl_run *c)
-{
-    greg_add(&c->a.open, c->sum, c->n_sum);
-    memset(c->sum, 0, sizeof c->sum);
-    c->n_sum = 0;
-}
-
-/* A step with a piece change ends the stretch; its terms are the stage
- * quadrature of its kept substeps, which the hook took (q[2..5]); a change
- * the stepper did not split at (grazing) has them from a redo of the step
- * with the stage quadrature throughout (the state comes out bit for bit
- * the same: the hooks do not touch it). The stepper's q is 0 at each
- * step's start (taken and cleared here), so q holds the step's terms. */
-static void nl_change(nl_run *c, int p1, int redo)
-{
-    double d[GREG_F];
-    double mark = c->rk.h; /* the mark's integral over the kept substeps */
-    int j;
-    nl_flush(c);
-    acc_close(&c->a);
-    if (redo || !(c->rk.s.q[0] > 0.0 || c->rk.s.q[0] < 0.0)) {
-        c->rk = c->before;
-        c->rk.model = &c->m_full;
-        gear_rk4_step(&c->rk);
-        c->rk.model = &c->m_mark;
-        ++c->grazed;
-        mark = 0.0;
-    }
-    for (j = 0; j < GREG_F; ++j) {
-        d[j] = (double)c->rk.s.q[q_of[j]];
-    }
-    for (j = 0; j < GEAR_NQ; ++j) {
-        c->rk.s.q[j] = GEAR_R(0.0);
-    }
-    d[4] -= mark;
-    acc_add(&c->a, d);
-    c->piece = p1;
-    ++c->changes;
-}
-
-/* One step and its point. In the dead zone the piece is not evaluated: a
- * change from there is always split by the stepper (its frozen dead
- * advance overshoots the contact that the unfrozen one reaches), so
- * marked. */
-static inline void nl_point(nl_run *c, const double f[GREG_F])
-{
-    const uint64_t at = c->a.open.n + c->n_sum;
-    int j;
-    if (at < GREG_P) {
-        greg_keep(&c->a.open, f, at);
-    } else {
-        /* past the stretch's head: the ring (the works' channels stay 0
-         * with constant torques: their integrals come from the angles) */
-        double *t = c->a.open.tail[at % GREG_RING];
-        t[0] = f[0];
-        t[1] = f[1];
-        t[2] = f[2];
-        t[3] = f[3];
-        if (c->a.works_points) {
-            t[4] = f[4];
-            t[5] = f[5];
-        }
-    }
-    for (j = 0; j < 4; ++j) {
-        c->sum[j] += f[j];
-    }
-    if (c->a.works_points) { /* else the works come from the angles */
-        c->sum[4] += f[4];
-        c->sum[5] += f[5];
-    }
-    ++c->n_sum;
-}
-
-/* point_works at t_end (t_seg = t_end), the torques from the trackers */
-static void nl_works(nl_run *c, gear_time t_end, double f[GREG_F])
-{
-    const gear_model *m = &c->m_mark;
-    const gear_real *x = c->rk.s.x;
-    const double w1 = (double)x[GEAR_X_W1];
-    const double w3 = m->rp_over_rg * (w1 - (double)x[GEAR_X_V1]) -
-                      (double)x[GEAR_X_VD] * m->inv_rg;
-    f[4] = point_torque_next(&c->tq[0], t_end) * w1;
-    f[5] = m->tout.kind == GEAR_PROFILE_CONST && m->tout.value == GEAR_R(0.0)
-               ? 0.0
-               : -point_torque_next(&c->tq[1], t_end) *
-                     (w3 - (double)x[GEAR_X_V2]);
-}
-
-/* With time-varying torques a profile corner inside the step (the core
- * splits it) makes it a change with the stage quadrature redone
- * throughout; a corner at its end closes the stretch there (the point with
- * the left piece's torques) and opens the next (the right's). */
-static void nl_step(nl_run *c)
-{
-    const int dead = c->dead_known && (c->piece & GEAR_PIECE_DEAD) != 0;
-    const int prof = c->a.works_points;         /* time-varying torques */
-    const gear_time corner = c->rk.next_corner; /* < 0: none */
-    const gear_time t = prof ? gear_rk4_time(&c->rk) : 0.0;
-    const gear_time t_end =
-        prof ? c->rk.t0 + (gear_time)(c->rk.n + 1u) * (gear_time)c->rk.h : 0.0;
-    const int inside = prof && corner > t && corner < t_end;
-    double f[GREG_F];
-    int p1, marked, changed;
-    if (!dead || inside) {
-        c->before = c->rk;
-    }
-    gear_rk4_step(&c->rk);
-    marked = c->rk.s.q[0] > 0.0 || c->rk.s.q[0] < 0.0; /* q is 0 before */
-    p1 = point_terms(&c->m_mark, c->rk.s.x, dead ? c->piece : -1, f);
-    if (marked && dead) {
-        p1 = point_terms(&c->m_mark, c->rk.s.x, -1, f);
-    }
-    changed = inside || marked || p1 != c->piece;
-    if (changed) {
-        nl_change(c, p1, inside);
-    }
-    if (prof) {
-        if (corner >= 0.0 && corner == t_end && !changed) {
-            point_works(&c->m_mark, c->rk.s.x, t_end,
-                        t - 0.5 * (gear_time)c->rk.h, f);
-            nl_point(c, f);
-            nl_flush(c);
-            acc_close(&c->a);
-        }
-        nl_works(c, t_end, f);
-    }
-    nl_point(c, f);
-}
-
-int gear_solve_rk4_energy(const gear_run *r, gear_row_sink sink, void *ctx,
-                          gear_stats *st, char *msg)
-{
-    nl_run c;
-    gear_row row;
-    uint64_t k, i;
-    int err, j;
-    double f[GREG_F];
-    if (r->model.quad == NULL) {
-        return gear_solve_rk4(r, sink, ctx, st, msg);
-    }
-    memset(&c, 0, sizeof c);
-    c.m_full = r->model;
-    c.m_full.quad = stage_terms;
-    c.m_mark = r->model;
-    c.m_mark.quad = event_terms;
-    /* in the dead zone the force needs no evaluation, unless the damping
-     * acts on d' - e' there (e' needs the phase) */
-    c.dead_known = r->model.mesh.on && r->model.mesh.backlash &&
-                   !r->model.mesh.sep_force && !r->model.mesh.damp_rel;
-    err = gear_rk4_init(&c.rk, &c.m_mark, &r->s0, r->h, 0.0);
-    if (err != GEAR_OK) {
-        snprintf(msg, GEAR_CASE_MSG, "rk4: %s", gear_strerror(err));
-        return 1;
-    }
-    acc_init(&c.a, r);
-    for (j = 0; j < GEAR_NQ; ++j) {
-        c.rk.s.q[j] = GEAR_R(0.0); /* nl_change reads a step's terms in q */
-    }
-    c.piece = point_terms(&c.m_mark, c.rk.s.x, -1, f);
-    if (c.a.works_points) {
-        point_works(&c.m_mark, c.rk.s.x, 0.0, 0.0, f);
-        point_torque_init(&c.tq[0], &r->model.tin, r->h);
-        point_torque_init(&c.tq[1], &r->model.tout, r->h);
-    }
-    greg_point(&c.a.open, f);
-    for (k = 0; k < r->n_rows; ++k) {
-        for (i = 0; k > 0 && i < r->steps_per_row; ++i) {
-            nl_step(&c);
-        }
-        nl_flush(&c);
-        if (k > 0 && !gear_state_finite(&c.rk.s)) {
-            snprintf(msg, GEAR_CASE_MSG,
-                     "rk4: the solution went non-finite by t = %.6g s",
-                     gear_run_row_time(r, k));
-            return 1;
-        }
-        gear_run_row(r, &c.rk.s, gear_run_row_time(r, k), &row);
-        acc_row(&c.a, &row, k == 0, 0, 0.0, 0.0);
-        if (sink(ctx, &row) != 0) {
-            snprintf(msg, GEAR_CASE_MSG, "output failed at t = %.6g s", row.t);
-            return 1;
-        }
-    }
-    snprintf(st->desc, sizeof st->desc,
-             "rk4 (core, stage-wise), h = %.6g s (%llu per output, "
-             "h |lambda_max| = %.3g; %ld steps with a piece change)",
-             r->h, (unsigned long long)r->steps_per_row,
-             r->h * r->model.lambda_max, c.changes);
-    st->steps = (long)c.rk.n;
-    st->rhs_evals = 4L * ((long)c.rk.n + c.grazed);
-    return 0;
-}
-
 #else /* GEAR_NQ < 6: no quadratures in the state */
 
 int gear_energy_rows_propagator(const gear_run *r, gear_discrete *ds,
@@ -628,12 +298,6 @@ int gear_energy_rows_propagator(const gear_run *r, gear_discrete *ds,
     (void)ctx;
     snprintf(msg, GEAR_CASE_MSG, "--summary needs GEAR_NQ >= 6");
     return 1;
-}
-
-int gear_solve_rk4_energy(const gear_run *r, gear_row_sink sink, void *ctx,
-                          gear_stats *st, char *msg)
-{
-    return gear_solve_rk4(r, sink, ctx, st, msg);
 }
 
 #endif

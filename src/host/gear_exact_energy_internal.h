@@ -22,12 +22,23 @@
 /* The block's variables in gear_x_index order, the rates last three. */
 extern const int gear_ex_z_of[GEAR_EX_NZ];
 
+/* The three forms w^T P_i w (i = 0, 1, 2: v1, vd, v2) side by side: per
+ * pair a <= b of w (21) the three coefficients (off the diagonal doubled)
+ * and a zero, so that they go two by two (SSE2). */
+#define GEAR_EX_NPZ (GEAR_EX_NZ * (GEAR_EX_NZ + 1) / 2)
+typedef double gear_ex_forms3[GEAR_EX_NPZ][4];
+void gear_ex_pack3(double P[3][GEAR_EX_NZ][GEAR_EX_NZ], gear_ex_forms3 out);
+/* q[3]: 0 */
+void gear_ex_quad_forms(const gear_ex_forms3 f, const double w[GEAR_EX_NZ],
+                        double q[4]);
+
 typedef struct exact_energy {
     double P[3][GEAR_EX_NZ][GEAR_EX_NZ]; /* for v1, vd, v2, on w / scale */
     double scale[GEAR_EX_NZ];            /* balancing: z = scale . zhat */
     double zstar[GEAR_EX_NZ];            /* equilibrium (constant torques) */
     double Ah[GEAR_EX_NZ][GEAR_EX_NZ];   /* S^-1 A S / sigma, balanced */
     double sigma;                        /* the largest entry of S^-1 A S */
+    gear_ex_forms3 Pz; /* the P_i on z - z* itself (unscaled), packed */
 } exact_energy;
 
 /* e for run r's linear model: 0, or -1 when the Lyapunov equations have no
@@ -39,12 +50,6 @@ int gear_ex_init(const gear_run *r, exact_energy *e);
  * singular. */
 int gear_ex_solve3(const double *m, const double rhs[3], double x[3]);
 
-/* (w / scale)^T P_i (w / scale) for the rate i (0: v1, 1: vd, 2: v2),
- * with w already divided by scale: the integral of w_i^2 from here to
- * infinity along w' = A w. */
-double gear_ex_quad_form(const exact_energy *e, int i,
-                         const double w[GEAR_EX_NZ]);
-
 /* Inputs linear between the profiles' corners (no sine): the piece from
  * ta, u = al + be s (s = t - ta; Tin, Tout, 1); the particular solution
  * p0 + p1 s (its rates constant: p1's are 0); w = z - p at ta and its
@@ -53,7 +58,7 @@ typedef struct ex_piece {
     gear_time ta;
     double al[3], be[3];
     double p0[GEAR_EX_NZ], p1[GEAR_EX_NZ], wa[GEAR_EX_NZ];
-    double qa[3], ra, r1, r2;
+    double qa[4], ra, r1, r2;
 } ex_piece;
 
 /* The moments of e^{As} over [0, tau]: E = e^{tau A}, N[k] = int s^k e^{As}
@@ -75,7 +80,7 @@ typedef struct ex_model {
     double c4[3];               /* w4 = R w1 + c4 . v */
     double R;
     int sine; /* a sine profile: the midpoint sample (profile_step) */
-    double Pu[3][GEAR_EX_NZ][GEAR_EX_NZ]; /* the P_i on w itself */
+    double Pu[3][GEAR_EX_NZ][GEAR_EX_NZ]; /* the P_i on w itself (e->Pz) */
     int ramps;              /* no sine: the inputs linear between corners */
     ex_moments mh;          /* for the whole step */
     ex_moments mc;          /* for the last corner piece */
@@ -101,8 +106,9 @@ typedef struct ex_rows {
     double pc[GEAR_EX_NZ][GEAR_EX_NY]; /* w = z - pc y (the centre) */
     uint64_t len[2];
     ex_block b[2];
-    double rot[2][2][2]; /* [block][channel]: cos, sin of omega len h */
-    double sc[2][2];     /* [channel]: sin, cos of the phase */
+    double rot[2][2][2];  /* [block][channel]: cos, sin of omega len h */
+    double sc[2][2];      /* [channel]: sin, cos of the phase */
+    double q[GEAR_EX_NT]; /* the last block's terms */
 } ex_rows;
 
 /* Shared by gear_solve_exact_profile.c (the set-up, the run) and
@@ -125,6 +131,9 @@ double gear_ex_state_z(const ex_model *x, const gear_state *s,
 void gear_ex_step_curved(ex_model *x, gear_discrete *ds);
 void gear_ex_ramps_start(ex_model *x, const gear_discrete *ds);
 void gear_ex_step_ramps(ex_model *x, gear_discrete *ds);
+/* steps steps of linear inputs (a row): step by step when a corner comes
+ * by its end, else the run's own steps. */
+void gear_ex_ramps_row(ex_model *x, gear_discrete *ds, uint64_t steps);
 /* The block path (a sine among the torques): rw for steps of h, rows of
  * per_row steps (0, or -1: the step-by-step path), and one row's steps
  * with their terms. */

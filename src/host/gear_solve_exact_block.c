@@ -572,16 +572,16 @@ void gear_ex_rows_advance(ex_model *x, ex_rows *rw, gear_discrete *ds,
         const gear_time t = gear_discrete_time(ds);
         const gear_time t_b =
             ds->t0 + (gear_time)(ds->n + len) * (gear_time)ds->h;
-        const gear_time nc = gear_model_next_corner(x->m, t);
+        const gear_time nc = ds->next_corner; /* > t, or < 0: none */
         if (nc > t && nc < t_b) {
             for (i = 0; i < len; ++i) {
                 gear_ex_step_curved(x, ds);
             }
             rw->anchor = 0;
         } else {
-            double y[NY], q[GEAR_EX_NT];
+            double y[NY];
             block_y(x, rw, ds, t, bi, y);
-            block_terms(x, &rw->b[bi], y, q);
+            block_terms(x, &rw->b[bi], y, rw->q); /* q[5]: 0 */
             for (i = 0; i < len; ++i) {
                 gear_discrete_step(ds);
             }

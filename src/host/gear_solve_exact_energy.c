@@ -257,7 +257,7 @@ int gear_ex_init(const gear_run *r, exact_energy *e)
 {
     long double M[NK * NK], LU[NK * NK]; /* 15 KB: host stack */
     long double Ah[NZ][NZ];
-    double b[NZ], sigma, s[3][3], rhs[3];
+    double b[NZ], sigma, s[3][3], rhs[3], Pz[3][NZ][NZ];
     int piv[NK], i, j, k;
     if (!gear_model_is_linear(&r->model) ||
         scaled_block(r, Ah, b, e->scale, &sigma) != 0) {
@@ -295,41 +295,60 @@ int gear_ex_init(const gear_run *r, exact_energy *e)
         e->zstar[3 + k] = 0.0;
     }
     /* P of the scaled, time-scaled system: integral z_i^2 dt =
-     * scale_i^2 / sigma (what gear_ex_quad_form returns) */
+     * scale_i^2 / sigma (w / scale)^T P (w / scale) */
     for (i = 0; i < 3; ++i) {
         const double f = e->scale[3 + i] * e->scale[3 + i] / sigma;
         for (j = 0; j < NZ; ++j) {
             for (k = 0; k < NZ; ++k) {
                 e->P[i][j][k] *= f;
+                Pz[i][j][k] = e->P[i][j][k] / (e->scale[j] * e->scale[k]);
             }
         }
     }
+    gear_ex_pack3(Pz, e->Pz);
     return 0;
 }
 
-/* w = (z - z*) / scale of the state x. */
-static void scaled_w(const exact_energy *e, const double *x, double w[NZ])
+/* w = z - z* of the state x. */
+static void state_w(const exact_energy *e, const double *x, double w[NZ])
 {
     int j;
     for (j = 0; j < NZ; ++j) {
-        w[j] = (x[z_of[j]] - e->zstar[j]) / e->scale[j];
+        w[j] = x[z_of[j]] - e->zstar[j];
     }
 }
 
-/* w^T P_i w. */
-double gear_ex_quad_form(const exact_energy *e, int i, const double w[NZ])
+void gear_ex_pack3(double P[3][NZ][NZ], gear_ex_forms3 out)
 {
-    const double(*P)[NZ] = e->P[i];
-    double s = 0.0;
-    int j, k;
-    for (j = 0; j < NZ; ++j) {
-        double t = 0.5 * P[j][j] * w[j];
-        for (k = j + 1; k < NZ; ++k) {
-            t += P[j][k] * w[k];
+    int a, b, i, p = 0;
+    for (a = 0; a < NZ; ++a) {
+        for (b = a; b < NZ; ++b, ++p) {
+            for (i = 0; i < 3; ++i) {
+                out[p][i] = a == b ? P[i][a][a] : P[i][a][b] + P[i][b][a];
+            }
+            out[p][3] = 0.0;
         }
-        s += w[j] * t;
     }
-    return 2.0 * s;
+}
+
+void gear_ex_quad_forms(const gear_ex_forms3 f, const double w[NZ], double q[4])
+{
+    static const unsigned char pa[GEAR_EX_NPZ] = {
+        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
+    static const unsigned char pb[GEAR_EX_NPZ] = {
+        0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
+    double acc[4] = {0.0, 0.0, 0.0, 0.0};
+    int p;
+    for (p = 0; p < GEAR_EX_NPZ; ++p) { /* unrolled: two by two (SSE2) */
+        const double ww = w[pa[p]] * w[pb[p]];
+        acc[0] += f[p][0] * ww;
+        acc[1] += f[p][1] * ww;
+        acc[2] += f[p][2] * ww;
+        acc[3] += f[p][3] * ww;
+    }
+    for (p = 0; p < 4; ++p) {
+        q[p] = acc[p];
+    }
 }
 
 int gear_exact_energy_ready(const gear_run *r)
@@ -356,13 +375,11 @@ static int exact_row(void *ctx, const gear_row *in)
     const exact_energy *e = c->e;
     const gear_params *p = c->r->model.p;
     gear_row row = *in;
-    double w[NZ];
-    int i;
-    scaled_w(e, row.x, w);
+    double w[NZ], v[4];
+    state_w(e, row.x, w);
+    gear_ex_quad_forms(e->Pz, w, v);
     if (!c->started) {
-        for (i = 0; i < 3; ++i) {
-            c->v0[i] = gear_ex_quad_form(e, i, w);
-        }
+        memcpy(c->v0, v, sizeof c->v0);
         c->th1_0 = row.theta[0];
         c->th4_0 = row.theta[3];
         c->d_0 = row.mesh_deflection_m;
@@ -371,9 +388,9 @@ static int exact_row(void *ctx, const gear_row *in)
     row.q[0] = (double)c->r->model.tin.value * (row.theta[0] - c->th1_0);
     row.q[1] = 0.0 - (double)c->r->model.tout.value *
                          (row.theta[3] - c->th4_0); /* no -0 */
-    row.q[2] = p->qc * (c->v0[0] - gear_ex_quad_form(e, 0, w));
-    row.q[3] = p->qc * (c->v0[2] - gear_ex_quad_form(e, 2, w));
-    row.q[4] = p->qmb * (c->v0[1] - gear_ex_quad_form(e, 1, w));
+    row.q[2] = p->qc * (c->v0[0] - v[0]);
+    row.q[3] = p->qc * (c->v0[2] - v[2]);
+    row.q[4] = p->qmb * (c->v0[1] - v[1]);
     row.q[5] = 0.5 * p->kmb * (row.mesh_deflection_m - c->d_0) *
                (row.mesh_deflection_m + c->d_0);
     return c->sink(c->ctx, &row);

@@ -37,21 +37,6 @@ static void powers_over(double S, double *tq, int count)
     }
 }
 
-/* w^T P w */
-static double qform(const double *P, const double *w)
-{
-    double s = 0.0;
-    int j, k;
-    for (j = 0; j < NZ; ++j) {
-        double t = 0.5 * P[j * NZ + j] * w[j];
-        for (k = j + 1; k < NZ; ++k) {
-            t += P[j * NZ + k] * w[k];
-        }
-        s += w[j] * t;
-    }
-    return 2.0 * s;
-}
-
 /* The input polynomial of the piece from t of length len, as profile_step
  * samples it: u(s) = a + b s + c s^2 (Tin, Tout, 1). */
 static void piece_inputs(const ex_model *x, gear_time t, gear_real len,
@@ -91,7 +76,7 @@ static double step_piece(ex_model *x, const ex_moments *mo, const double z0[NZ],
 {
     const double tau = mo->tau;
     double a[3], b[3], c[3], p[3][NZ], w0[NZ], wt[NZ], M[3][NZ];
-    double tq[7], v[NZ], rpoly[4], rates_int[2][3];
+    double tq[7], v[NZ], rpoly[4], rates_int[2][3], q0[4], q1[4];
     int i, j, l;
     piece_inputs(x, t, len, a, b, c);
     /* p2 = -A^-1 g2, p1 = A^-1 (2 p2 - g1), p0 = A^-1 (p1 - g0), g = B_z u:
@@ -131,14 +116,13 @@ static double step_piece(ex_model *x, const ex_moments *mo, const double z0[NZ],
         wt[i] = z1[i] - (p[0][i] + tau * (p[1][i] + tau * p[2][i]));
     }
     powers_over(tau, tq, 7);
+    gear_ex_quad_forms(x->e->Pz, w0, q0);
+    gear_ex_quad_forms(x->e->Pz, wt, q1);
     /* the dissipations: int v_i^2 for v1, vd, v2 */
     for (j = 0; j < 3; ++j) {
         const int zi = 3 + j;
         const double pi[3] = {p[0][zi], p[1][zi], p[2][zi]};
-        double q0, q1;
-        q0 = qform(&x->Pu[j][0][0], w0);
-        q1 = qform(&x->Pu[j][0][0], wt);
-        v[j] = (q0 - q1) +
+        v[j] = (q0[j] - q1[j]) +
                2.0 * (pi[0] * M[0][zi] + pi[1] * M[1][zi] + pi[2] * M[2][zi]) +
                gear_ex_pint(pi, 3, pi, 3, tq);
     }
@@ -258,9 +242,7 @@ static void ramp_open(ex_model *x, gear_time ta, const double z[NZ], double r)
     for (i = 0; i < NZ; ++i) {
         pc->wa[i] = z[i] - pc->p0[i];
     }
-    for (i = 0; i < 3; ++i) {
-        pc->qa[i] = qform(&x->Pu[i][0][0], pc->wa);
-    }
+    gear_ex_quad_forms(x->e->Pz, pc->wa, pc->qa);
     pc->ra = r;
     pc->r1 = x->rr[0] * pc->al[0] + x->rr[1] * pc->al[1] + x->rr[2];
     pc->r2 = 0.5 * (x->rr[0] * pc->be[0] + x->rr[1] * pc->be[1]);
@@ -272,8 +254,10 @@ static void ramp_terms(const ex_model *x, double S, const double z[NZ],
 {
     const ex_piece *pc = &x->pc;
     const gear_params *p = x->m->p;
-    double w[NZ], dw[NZ], iw[NZ], tq[4], d[3], tw[2], tv[2][3];
+    double w[NZ], dw[NZ], iw[NZ], tq[4], d[3], tw[2], tv[2][3], qw[4];
     const double rp[3] = {pc->ra, pc->r1, pc->r2};
+    /* int (T0 + T1 s) r: r's moments */
+    double rm[2];
     int i, j, l;
     for (i = 0; i < NZ; ++i) {
         w[i] = z[i] - (pc->p0[i] + pc->p1[i] * S);
@@ -287,15 +271,17 @@ static void ramp_terms(const ex_model *x, double S, const double z[NZ],
         iw[j] = a;
     }
     powers_over(S, tq, 4);
+    gear_ex_quad_forms(x->e->Pz, w, qw);
     for (j = 0; j < 3; ++j) {
         const double pv = pc->p0[3 + j];
-        d[j] = (pc->qa[j] - qform(&x->Pu[j][0][0], w)) + 2.0 * pv * dw[j] +
-               pv * pv * S;
+        d[j] = (pc->qa[j] - qw[j]) + 2.0 * pv * dw[j] + pv * pv * S;
     }
+    rm[0] = (rp[0] * tq[0] + rp[1] * tq[1]) + rp[2] * tq[2];
+    rm[1] = (rp[0] * tq[1] + rp[1] * tq[2]) + rp[2] * tq[3];
     for (l = 0; l < 2; ++l) {
         const double T[2] = {pc->al[l], pc->be[l]};
         const double iT = T[0] * tq[0] + T[1] * tq[1];
-        tw[l] = gear_ex_pint(T, 2, rp, 3, tq);
+        tw[l] = T[0] * rm[0] + T[1] * rm[1];
         for (j = 0; j < 3; ++j) {
             tv[l][j] =
                 T[0] * dw[j] + T[1] * (S * w[j] - iw[j]) + pc->p0[3 + j] * iT;
@@ -363,6 +349,23 @@ void gear_ex_step_ramps(ex_model *x, gear_discrete *ds)
         /* a corner on the step's end: the next piece starts there */
         const double r = gear_ex_state_z(x, &ds->s, z);
         ramp_corner(x, t_end, z, r);
+    }
+}
+
+void gear_ex_ramps_row(ex_model *x, gear_discrete *ds, uint64_t steps)
+{
+    const gear_time t_b =
+        ds->t0 + (gear_time)(ds->n + steps) * (gear_time)ds->h;
+    const gear_time nc = ds->next_corner; /* > now, or < 0: none */
+    uint64_t i;
+    if (nc >= (gear_time)0 && nc <= t_b) {
+        for (i = 0; i < steps; ++i) {
+            gear_ex_step_ramps(x, ds);
+        }
+        return;
+    }
+    for (i = 0; i < steps; ++i) { /* no corner: the piece stays open */
+        gear_discrete_step(ds);
     }
 }
 

@@ -396,11 +396,10 @@ int gear_ex_solve_profiles_by(const gear_run *r, const exact_energy *e,
         if (k > 0) {
             if (rows.on) {
                 gear_ex_rows_advance(&x, &rows, &ds, per_row);
-            }
-            for (i = 0; i < per_row && !rows.on; ++i) {
-                if (x.ramps) {
-                    gear_ex_step_ramps(&x, &ds);
-                } else {
+            } else if (x.ramps) {
+                gear_ex_ramps_row(&x, &ds, per_row);
+            } else {
+                for (i = 0; i < per_row; ++i) {
                     gear_ex_step_curved(&x, &ds);
                 }
             }

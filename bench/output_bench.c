@@ -345,8 +345,15 @@ static void bench_backlash(char *gearc, const char *params, const char *given,
             }
             bench_backlash_profile(gearc, backlash, tmp, out, runs);
             {
-                /* at the file's rows (1e-6 s): at 1e-4 s ARKode fails
-                 * (ARK_ERR_FAILURE at 0.089 s, with or without --summary) */
+                /* at the file's rows (1e-6 s), and at rows of 1e-4 s
+                 * (issue 18's reproducer: ARK_ERR_FAILURE at 0.089 s
+                 * before ARKode stopped at the contact changes) */
+                char *rows_a[] = {
+                    gearc,      "--batch", backlash,
+                    "--t-end",  "0.2",     "--output-dt",
+                    "1e-4",     "--set",   "backlash_damping=contact",
+                    "--solver", "arkode",  "-o",
+                    out,        NULL};
                 char *plain_a[] = {gearc,
                                    "--batch",
                                    backlash,
@@ -362,6 +369,9 @@ static void bench_backlash(char *gearc, const char *params, const char *given,
                 with_summary("--solver arkode, 0.2 s of the backlash case "
                              "(contact damping)",
                              plain_a, runs);
+                with_summary("--solver arkode, 0.2 s of the backlash case "
+                             "(contact damping), rows every 1e-4 s",
+                             rows_a, runs);
             }
         }
     }

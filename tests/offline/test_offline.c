@@ -343,11 +343,11 @@ static int ks_run(gear_solver_fn solver, const char *const *set, size_t n_set,
     return run_file(path, solver, set, n_set, big_collect, out, st, msg);
 }
 
-/* rk4 on set[0 .. n_rk4-1] and arkode on set[0 .. n_ark-1] (rk4 may take
+/* rk4 on set[0 .. n_rk4-1] and solver on set[0 .. n_ark-1] (rk4 may take
  * a step of its own at the end): their normalised difference, the rows
- * counted, arkode's counters in *st. */
-static double ks_pair(const char *const *set, size_t n_rk4, size_t n_ark,
-                      size_t *rows, gear_stats *st)
+ * counted, solver's counters in *st. */
+static double ks_pair(gear_solver_fn solver, const char *const *set,
+                      size_t n_rk4, size_t n_ark, size_t *rows, gear_stats *st)
 {
     char msg[GEAR_CASE_MSG];
     gear_stats st_rk4;
@@ -355,8 +355,7 @@ static double ks_pair(const char *const *set, size_t n_rk4, size_t n_ark,
     double e;
     ck_assert_msg(ks_run(gear_solve_rk4, set, n_rk4, &a, &st_rk4, msg) == 0,
                   "%s", msg);
-    ck_assert_msg(ks_run(gear_solve_arkode, set, n_ark, &b, st, msg) == 0, "%s",
-                  msg);
+    ck_assert_msg(ks_run(solver, set, n_ark, &b, st, msg) == 0, "%s", msg);
     e = big_nerr(&b, &a);
     *rows = a.n;
     free(a.x);
@@ -376,13 +375,27 @@ START_TEST(backlash_contact_damping_runs)
                                       "backlash_damping=contact"};
     gear_stats st;
     size_t rows = 0;
-    const double e = ks_pair(set, 3, 3, &rows, &st);
+    const double e = ks_pair(gear_solve_arkode, set, 3, 3, &rows, &st);
     printf("arkode vs event-split rk4, backlash_ks contact damping 0.2 s: "
            "normalised difference %.3e (%ld steps, %ld RHS, %ld error-test "
            "failures)\n",
            e, st.steps, st.rhs_evals, st.err_fails);
     ck_assert_uint_eq(rows, 2001);
     ck_assert_msg(e <= ARK_RK4_CONTACT_TOL, "%.3e", e);
+    {
+        /* arkode-implicit (ARKStep's root finding), 20 ms: 1.3e-9
+         * (SUNDIALS 7.9: 3.8e-9; before, stepping across the changes,
+         * 3.2e-8 in twice the steps) */
+        static const char *const shorter[] = {"backlash_damping=contact",
+                                              "t_end=0.02", "output_dt=1e-5"};
+        const double ei =
+            ks_pair(gear_solve_arkode_implicit, shorter, 3, 3, &rows, &st);
+        printf("arkode-implicit vs event-split rk4, contact damping 20 ms: "
+               "%.3e (%ld steps)\n",
+               ei, st.steps);
+        ck_assert_msg(ei <= 1e-8, "%.3e", ei);
+        ck_assert_ptr_nonnull(strstr(st.desc, "restarted at "));
+    }
 }
 END_TEST
 
@@ -399,7 +412,7 @@ START_TEST(phase_and_contact_changes)
         "t_end=0.005",     "output_dt=1e-5", "dt=1e-7"};
     gear_stats st;
     size_t rows = 0;
-    const double e = ks_pair(set, 9, 8, &rows, &st);
+    const double e = ks_pair(gear_solve_arkode, set, 9, 8, &rows, &st);
     printf("arkode vs rk4 dt 1e-7, square wave + crack + clearance: %.3e "
            "(%s)\n",
            e, st.desc);
@@ -419,7 +432,7 @@ START_TEST(relative_damping_sees_w1)
                                       "output_dt=1e-5", "dt=1e-7"};
     gear_stats st;
     size_t rows = 0;
-    const double e = ks_pair(set, 5, 4, &rows, &st);
+    const double e = ks_pair(gear_solve_arkode, set, 5, 4, &rows, &st);
     printf("arkode vs rk4 dt 1e-7, relative mesh damping: %.3e\n", e);
     ck_assert_msg(e <= 1e-8, "%.3e", e);
 }
@@ -446,12 +459,12 @@ START_TEST(force_separation_changes)
                                         "rtol=1e-11",       "dt=1e-7"};
     gear_stats st;
     size_t rows = 0;
-    double e = ks_pair(set, 10, 9, &rows, &st);
+    double e = ks_pair(gear_solve_arkode, set, 10, 9, &rows, &st);
     printf("arkode vs rk4 dt 1e-7, separation = force: %.3e (%s)\n", e,
            st.desc);
     ck_assert_msg(e <= 1e-9, "%.3e", e);
     ck_assert_ptr_nonnull(strstr(st.desc, "restarted at "));
-    e = ks_pair(tight, 10, 9, &rows, &st);
+    e = ks_pair(gear_solve_arkode, tight, 10, 9, &rows, &st);
     printf("arkode rtol 1e-11 vs rk4 dt 1e-7, separation = force: %.3e\n", e);
     ck_assert_msg(e <= 1e-9, "%.3e", e);
 }

@@ -68,31 +68,43 @@ extern "C" {
 
 /* Table format: version and the build's real type, in one word, so that a
  * table made for the other build (float vs double) is refused. */
-#define GEAR_TICK_TABLE_VERSION 2u
+#define GEAR_TICK_TABLE_VERSION 3u
 #define GEAR_TICK_MAGIC                                                        \
     (0x47540000u | (GEAR_TICK_TABLE_VERSION << 8) | (uint32_t)sizeof(gear_real))
 
 struct gear_tick;
 
+/* One pair of the modal form (gear_tick_modal): its coordinates (ma, mb)
+ * step by dm = B m + (g0 Tout + g1, g2 Tout + g3) + (Tin, 0); th1 and w1
+ * take hkv.m + ks.dm and kv.dm. Contiguous, in the order the tick reads
+ * them (one pointer walks the three pairs). (ro) */
+typedef struct gear_tick_pair {
+    gear_real b[4];   /* [b0 b1; b2 b3]: F - I on the pair */
+    gear_real g[4];   /* row 0: Tout's gain, constant; row 1: the same */
+    gear_real hkv[2]; /* -h kv: the rates' gains on th1 */
+    gear_real ks[2];  /* k.(s1, d, s2) = ks.m */
+    gear_real kv[2];  /* k.(v1, vd, v2) = kv.m */
+} gear_tick_pair;
+
 /* The EXACT tick's vibration block in modal coordinates: z = V m, with
  * m = W z (W = V^-1) in three decoupled pairs, each stepped by its own 2 x 2
- * block of F - I (12 multiply-adds instead of the 36 of the 6 x 6 block).
- * z in the order s1, d, s2, v1, vd, v2; m is kept in the state's z slots
- * and turned back into z by gear_tick_read and gear_tick_get_state. on = 0
- * (no well-conditioned real block-diagonal form: e.g. a defective
- * eigenvalue shared by two planes) keeps the full 6 x 6 step. (ro) */
+ * block of F - I (12 multiply-adds instead of the 36 of the 6 x 6 block),
+ * Tin's gain turned to (1, 0) on each pair. z in the order s1, d, s2, v1,
+ * vd, v2; pair b's coordinates are kept in the state's slots of s_b and
+ * v_b (x[1 + b], x[5 + b]): V's columns and W's rows are in that slot
+ * order (s1, d, s2, v1, vd, v2 = pair 0a, 1a, 2a, 0b, 1b, 2b), and
+ * gear_tick_read and gear_tick_get_state turn m back into z. on = 0 (no
+ * well-conditioned real block-diagonal form: e.g. a defective eigenvalue
+ * shared by two planes) keeps the full 6 x 6 step. (ro) */
 typedef struct gear_tick_modal {
     uint32_t on;                   /* 1: the tick steps m */
-    gear_real B[3][4];             /* pair b: [B0 B1; B2 B3] (F - I) */
-    gear_real G[GEAR_NU][GEAR_NZ]; /* input c (Tin, Tout, 1) on m */
-    gear_real ks[GEAR_NZ];         /* k.(s1, d, s2) = ks.m */
-    gear_real kv[GEAR_NZ];         /* k.(v1, vd, v2) = kv.m */
-    gear_real hkv[GEAR_NZ];        /* -h kv: the rates' gains on th1 */
-    gear_real V[GEAR_NZ][GEAR_NZ]; /* z = V m */
+    gear_tick_pair p[3];           /* the pairs, in the tick's order */
+    gear_real V[GEAR_NZ][GEAR_NZ]; /* z = V m (m in slot order) */
     gear_real W[GEAR_NZ][GEAR_NZ]; /* m = W z */
-    /* the full 6 x 6 step, gear_tick_step_full, when on = 0 (may be null
-     * when on = 1: an exported table with a modal form links none of it) */
-    int (*full)(struct gear_tick *self);
+    /* the tick gear_tick_step calls: gear_tick_step_modal (on = 1) or the
+     * full 6 x 6 step gear_tick_step_full (on = 0; an exported table with
+     * a modal form names the modal step and links none of the full one) */
+    int (*step)(struct gear_tick *self);
 } gear_tick_modal;
 
 /* The EXACT stepper's coefficients for one tick: const, made once. Read by
@@ -292,8 +304,10 @@ int gear_tick_set_state(gear_tick *self, const gear_state *s);
  * a new torque every tick costs set_inputs alone: three multiplies. */
 int gear_tick_set_inputs(gear_tick *self, gear_real tin_Nm, gear_real tout_Nm);
 
-/* The EXACT tick's full 6 x 6 step, for a table without a modal form: named
- * by the table (gear_tick_modal.full), not called directly. */
+/* The EXACT ticks, named by the table (gear_tick_modal.step) and called by
+ * gear_tick_step, not directly: the modal step (a table with a modal form)
+ * and the full 6 x 6 step (a table without one). */
+int gear_tick_step_modal(gear_tick *self);
 int gear_tick_step_full(gear_tick *self);
 
 /* One tick with the torques in force. GEAR_OK, or GEAR_ERR_DIVERGED when the

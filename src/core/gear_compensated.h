@@ -149,6 +149,16 @@ GEAR_INLINE void gear_two_prod_split(gear_real a, gear_real ah, gear_real al,
         (d)->rev = (s)->rev;                                                   \
     } while (0)
 
+/* d[1..7] = s[1..7] (a state's x without theta1) as one block copy: an
+ * lvalue of a struct whose members are gear_real may access gear_real
+ * objects (C99 6.5p7); the compiler copies it with load/store-multiple. */
+typedef struct gear_x_tail {
+    gear_real v[GEAR_NX - 1];
+} gear_x_tail;
+#define GEAR_COPY_X_TAIL(d, s)                                                 \
+    (*(gear_x_tail *)(void *)&(d)[1] =                                         \
+         *(const gear_x_tail *)(const void *)&(s)[1])
+
 /* Soft float (no FPU: Cortex-M0+/M3 float builds): a float compare is a
  * library call, integer tests on the bits are a few instructions. The
  * tests below give the same answers either way, so results do not depend
@@ -159,7 +169,7 @@ GEAR_INLINE void gear_two_prod_split(gear_real a, gear_real ah, gear_real al,
 #define GEAR_BITS_TESTS 0
 #endif
 
-#if GEAR_BITS_TESTS
+#if GEAR_REAL_IS_FLOAT
 GEAR_INLINE uint32_t gear_bits(gear_real v)
 {
     union {
@@ -201,6 +211,23 @@ GEAR_INLINE int gear_angle_in_range(gear_real th)
 #endif
 }
 
+/* 1 in a tick's usual case: 0 <= th < 2 pi (not -0) and w finite, in one
+ * test where a float compare costs more than integer ones (w - w is 0 for
+ * a finite w, NaN else; on soft float the two integer tests). 0 sends the
+ * tick to its rare path, which tests both exactly. */
+GEAR_INLINE int gear_tick_usual(gear_real th, gear_real w)
+{
+#if GEAR_BITS_TESTS
+    return (gear_bits(th) < 0x40c90fdbu) &
+           ((gear_bits(w) & 0x7f800000u) != 0x7f800000u);
+#elif GEAR_REAL_IS_FLOAT
+    return gear_bits(th + (w - w)) < 0x40c90fdbu; /* +0 .. 2 pi */
+#else
+    const gear_real t = th + (w - w);
+    return t >= GEAR_R(0.0) && t < GEAR_TWO_PI_HI;
+#endif
+}
+
 /* 1 when v is finite. */
 GEAR_INLINE int gear_real_finite(gear_real v)
 {
@@ -237,12 +264,21 @@ void gear_wrap_angle_far(gear_state *s);
  * gear_add_angle_near does that and returns 1 when x[0] is still outside
  * [0, 2 pi) (or not finite): the caller then calls gear_wrap_angle_far,
  * in constant time, as gear_add_angle does. */
+/* (th, lo) += inc_hi + inc_lo without a wrap: the sum of
+ * gear_add_angle_near, on values (the caller's registers). */
+GEAR_INLINE void gear_angle_sum(gear_real *th, gear_real *lo, gear_real inc_hi,
+                                gear_real inc_lo)
+{
+    gear_real sum, err;
+    gear_two_sum_cheap(*th, inc_hi, &sum, &err);
+    gear_fast_two_sum(sum, *lo + err + inc_lo, th, lo);
+}
+
 GEAR_INLINE int gear_add_angle_near(gear_state *s, gear_real inc_hi,
                                     gear_real inc_lo)
 {
-    gear_real sum, err, th, lo;
-    gear_two_sum_cheap(s->x[GEAR_X_TH1], inc_hi, &sum, &err);
-    gear_fast_two_sum(sum, s->th1_lo + err + inc_lo, &th, &lo);
+    gear_real sum, err, th = s->x[GEAR_X_TH1], lo = s->th1_lo;
+    gear_angle_sum(&th, &lo, inc_hi, inc_lo);
     if (gear_angle_in_range(th)) { /* the usual case */
         s->x[GEAR_X_TH1] = th;
         s->th1_lo = lo;
@@ -270,12 +306,18 @@ static inline void gear_add_angle(gear_state *s, gear_real inc_hi,
     }
 }
 
+/* (w, lo) += inc: gear_add_rate on values. */
+GEAR_INLINE void gear_rate_sum(gear_real *w, gear_real *lo, gear_real inc)
+{
+    gear_real sum, err;
+    gear_two_sum_cheap(*w, inc, &sum, &err);
+    gear_fast_two_sum(sum, *lo + err, w, lo);
+}
+
 /* w1 += inc, kept as x[4] + w1_lo (gear_state). */
 GEAR_INLINE void gear_add_rate(gear_state *s, gear_real inc)
 {
-    gear_real sum, err;
-    gear_two_sum_cheap(s->x[GEAR_X_W1], inc, &sum, &err);
-    gear_fast_two_sum(sum, s->w1_lo + err, &s->x[GEAR_X_W1], &s->w1_lo);
+    gear_rate_sum(&s->x[GEAR_X_W1], &s->w1_lo, inc);
 }
 
 #endif /* GEAR_COMPENSATED_H */

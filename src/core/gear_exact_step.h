@@ -50,31 +50,45 @@ enum {
                       C[5][GEAR_Q_TH1] * z5))
 #endif
 
-/* The rigid-body rows' end of a step (shared by the full and the modal
- * step): theta1 += h w1 + inc_th (h w1 exactly, with the compensation
- * terms), w1 += inc_w, with the compensated sums of gear_rk4. w1 is the
- * rate at the step's start. Returns gear_add_angle_near's far flag. */
+/* theta1's increment h w1 + inc_th of a step as hi + lo (h w1 exactly in
+ * float, with the compensation terms of h and w1 = w1 + w1_lo): the rigid
+ * rows' start, shared by the full and the modal step. w1 is the rate at
+ * the step's start. */
+GEAR_INLINE void gear_exact_h_w1(const gear_discrete_coef *c, gear_real w1,
+                                 gear_real w1_lo, gear_real inc_th,
+                                 gear_real *hi, gear_real *lo)
+{
+    gear_real p, e;
+#if GEAR_REAL_IS_FLOAT
+    /* h w1 exactly (Dekker), with the compensation terms of h and w1: in
+     * float its rounding would otherwise dominate the angle's error. */
+    gear_two_prod_split(c->h_r, c->h_hi, c->h_tail, w1, &p, &e);
+#if GEAR_EXACT_FMA
+    e = GEAR_MAC(GEAR_MAC(e, c->h_r, w1_lo), c->h_lo, w1) + inc_th;
+#else
+    e = (e + (c->h_r * w1_lo + c->h_lo * w1)) + inc_th;
+#endif
+#else
+    /* the rounding of h w1 (1e-16 of the step's increment, as for the
+     * increment's other terms) needs no compensation, and h_lo = 0 */
+    p = c->h_r * w1;
+    e = c->h_r * w1_lo + inc_th;
+#endif
+    *hi = p;
+    *lo = e;
+}
+
+/* The rigid-body rows' end of a step (the full step): theta1 += h w1 +
+ * inc_th (gear_exact_h_w1), w1 += inc_w, with the compensated sums of
+ * gear_rk4. w1 is the rate at the step's start. Returns
+ * gear_add_angle_near's far flag. */
 GEAR_INLINE int gear_exact_rigid(gear_state *s, const gear_discrete_coef *c,
                                  gear_real w1, gear_real inc_th,
                                  gear_real inc_w)
 {
     gear_real p, e;
     int far;
-#if GEAR_REAL_IS_FLOAT
-    /* h w1 exactly (Dekker), with the compensation terms of h and w1: in
-     * float its rounding would otherwise dominate the angle's error. */
-    gear_two_prod_split(c->h_r, c->h_hi, c->h_tail, w1, &p, &e);
-#if GEAR_EXACT_FMA
-    e = GEAR_MAC(GEAR_MAC(e, c->h_r, s->w1_lo), c->h_lo, w1) + inc_th;
-#else
-    e = (e + (c->h_r * s->w1_lo + c->h_lo * w1)) + inc_th;
-#endif
-#else
-    /* the rounding of h w1 (1e-16 of the step's increment, as for the
-     * increment's other terms) needs no compensation, and h_lo = 0 */
-    p = c->h_r * w1;
-    e = c->h_r * s->w1_lo + inc_th;
-#endif
+    gear_exact_h_w1(c, w1, s->w1_lo, inc_th, &p, &e);
     far = gear_add_angle_near(s, p, e);
     gear_add_rate(s, inc_w);
     return far;

@@ -516,25 +516,28 @@ int gear_modal_compute(double *E, const double k[3], double h,
         }
     }
     for (j = 0; j < N; ++j) {
+        /* m_j (pair b = j / 2, row r = j % 2) in the state's slot of s_b
+         * (r = 0) or v_b (r = 1): V's columns and W's rows in slot order */
+        const int b = j / 2, r = j % 2, slot = b + 3 * r;
+        gear_tick_pair *const pr = &mo->p[b];
         double ks = 0.0, kv = 0.0;
         for (i = 0; i < N; ++i) {
-            mo->V[i][j] = (gear_real)V[i * N + j];
-            mo->W[j][i] = (gear_real)W[j * LD + i];
+            mo->V[i][slot] = (gear_real)V[i * N + j];
+            mo->W[slot][i] = (gear_real)W[j * LD + i];
         }
-        for (c = 0; c < GEAR_NU; ++c) {
-            mo->G[c][j] = (gear_real)G[c * N + j];
-        }
+        pr->g[2 * r] = (gear_real)G[1 * N + j];     /* Tout */
+        pr->g[2 * r + 1] = (gear_real)G[2 * N + j]; /* the constant */
         for (i = 0; i < 3; ++i) {
             ks += k[i] * V[i * N + j];
             kv += k[i] * V[(i + 3) * N + j];
         }
-        mo->ks[j] = (gear_real)ks;
-        mo->kv[j] = (gear_real)kv;
-        mo->hkv[j] = (gear_real)(-h * kv);
+        pr->ks[r] = (gear_real)ks;
+        pr->kv[r] = (gear_real)kv;
+        pr->hkv[r] = (gear_real)(-h * kv);
     }
     for (j = 0; j < N / 2; ++j) {
         for (i = 0; i < 4; ++i) {
-            mo->B[j][i] = (gear_real)Bd[j][i];
+            mo->p[j].b[i] = (gear_real)Bd[j][i];
         }
     }
     mo->on = 1u;

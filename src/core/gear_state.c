@@ -38,8 +38,8 @@ void gear_split_double(double v, gear_real *hi, gear_real *lo)
 #define R_INV_TWO_PI GEAR_R(0.15915494309189535)
 #endif
 
-/* trunc(k) as int64_t for |k| <= 2^62. In float, in two 31-bit halves
- * with hardware conversions: a direct float -> int64 conversion is a libgcc
+/* k (whole, |k| <= 2^62) as int64_t. In float in two 31-bit halves with
+ * hardware conversions: a direct float -> int64 conversion is a libgcc
  * routine that works in software double (__aeabi_f2lz). */
 static int64_t real_to_i64(gear_real k)
 {
@@ -55,61 +55,66 @@ static int64_t real_to_i64(gear_real k)
 #endif
 }
 
-/* The state past the count's range, or not finite: NaN, so that the
- * caller's gear_state_finite() stops the run (never a wrapped count). */
-static void angle_overflow(gear_state *s)
+/* floor(k) for |k| <= 2^62, exactly, without libm: below 2^23 (double:
+ * 2^52) truncated through an integer and one down for negatives; beyond,
+ * k is whole already. */
+static gear_real floor_real(gear_real k)
 {
-    s->x[GEAR_X_TH1] = (gear_real)NAN;
-    s->th1_lo = (gear_real)NAN;
+#if GEAR_REAL_IS_FLOAT
+    if (GEAR_FABS(k) < GEAR_R(8388608.0)) {
+        const gear_real t = (gear_real)(int32_t)k;
+#else
+    if (GEAR_FABS(k) < 4503599627370496.0) {
+        const gear_real t = (gear_real)(int64_t)k;
+#endif
+        return t > k ? t - GEAR_R(1.0) : t;
+    }
+    return k;
 }
 
 void gear_wrap_angle_far(gear_state *s)
 {
     int pass;
     /* k = floor(x / 2 pi) is exact to a revolution or two for moderate x
-     * and to x's own ulp beyond: two passes and one correction suffice. */
-    for (pass = 0; pass < 4; ++pass) {
+     * and to x's own ulp beyond: two passes and one correction suffice
+     * (four passes, then x must be in range) */
+    for (pass = 0;; ++pass) {
         const gear_real x = s->x[GEAR_X_TH1];
         gear_real k, p, e, sum, err;
-        if (!isfinite(x) || !isfinite(s->th1_lo)) {
-            angle_overflow(s);
-            return;
+        int64_t dk;
+        if (!gear_real_finite(x) || !gear_real_finite(s->th1_lo)) {
+            break;
         }
-        if (x >= GEAR_R(0.0) && x < GEAR_TWO_PI_HI) {
+        if (gear_angle_in_range(x)) {
             return;
         }
         k = x * R_INV_TWO_PI;
-        if (!(k <= (gear_real)GEAR_REV_MAX && k >= -(gear_real)GEAR_REV_MAX)) {
-            angle_overflow(s);
-            return;
+        if (pass == 4 ||
+            !(k <= (gear_real)GEAR_REV_MAX && k >= -(gear_real)GEAR_REV_MAX)) {
+            break;
         }
-        {
-            /* floor(k) without libm: truncate, one down for negatives */
-            int64_t dk = real_to_i64(k);
-            if (gear_i64_to_real(dk) > k) {
-                --dk;
-            }
-            if (dk == 0) {
-                dk = x < GEAR_R(0.0) ? -1 : 1;
-            }
-            k = gear_i64_to_real(dk);
-            if ((dk > 0 && s->rev > GEAR_REV_MAX - dk) ||
-                (dk < 0 && s->rev < -GEAR_REV_MAX - dk)) {
-                angle_overflow(s);
-                return;
-            }
-            /* x - k 2 pi: k HI exactly as p + e, x - p exactly (two-sum) */
-            gear_two_prod(k, GEAR_TWO_PI_HI, &p, &e);
-            gear_two_sum(x, -p, &sum, &err);
-            gear_two_sum(sum, ((s->th1_lo + err) - e) - k * GEAR_TWO_PI_LO,
-                         &s->x[GEAR_X_TH1], &s->th1_lo);
-            s->rev += dk;
+        k = floor_real(k);
+        if (k == GEAR_R(0.0)) {
+            k = x < GEAR_R(0.0) ? GEAR_R(-1.0) : GEAR_R(1.0);
         }
+        dk = real_to_i64(k);
+        /* |rev|, |dk| <= 2^62: the sum as uint64_t, in range when
+         * |rev + dk| <= 2^62 */
+        if ((uint64_t)s->rev + (uint64_t)dk + (uint64_t)GEAR_REV_MAX >
+            2u * (uint64_t)GEAR_REV_MAX) {
+            break;
+        }
+        /* x - k 2 pi: k HI exactly as p + e, x - p exactly (two-sum) */
+        gear_two_prod(k, GEAR_TWO_PI_HI, &p, &e);
+        gear_two_sum(x, -p, &sum, &err);
+        gear_two_sum(sum, ((s->th1_lo + err) - e) - k * GEAR_TWO_PI_LO,
+                     &s->x[GEAR_X_TH1], &s->th1_lo);
+        s->rev += dk;
     }
-    if (!(s->x[GEAR_X_TH1] >= GEAR_R(0.0) &&
-          s->x[GEAR_X_TH1] < GEAR_TWO_PI_HI)) {
-        angle_overflow(s);
-    }
+    /* the state past the count's range, or not finite: NaN, so that the
+     * caller's gear_state_finite() stops the run (never a wrapped count) */
+    s->x[GEAR_X_TH1] = (gear_real)NAN;
+    s->th1_lo = (gear_real)NAN;
 }
 
 static void split_angle(double theta, gear_state *s)

@@ -65,7 +65,7 @@ int gear_tick_set_inputs(gear_tick *self, gear_real tin_Nm, gear_real tout_Nm)
 int gear_tick_step(gear_tick *self)
 {
     if (self->tab != NULL) {
-        return gear_tick_step_exact(self);
+        return self->tab->mo.step(self); /* modal or full: the table's */
     }
     return self->rk->step(self);
 }

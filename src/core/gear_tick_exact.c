@@ -38,101 +38,17 @@ uint32_t gear_tick_fingerprint(const gear_params *p, uint32_t tick_us)
     return h;
 }
 
-GEAR_NOINLINE int gear_tick_step_far(gear_tick *self, gear_state *s, int far)
-{
-    if (far) {
-        gear_wrap_angle_far(s);
-    }
-    /* Anything non-finite reaches th1 (through k.dz and h w1) or w1 (the
-     * rates) within the step; the angle wrap leaves th1 NaN past the count's
-     * range. */
-    if (!(s->x[GEAR_X_TH1] >= GEAR_R(0.0)) ||
-        !(s->x[GEAR_X_W1] - s->x[GEAR_X_W1] >= GEAR_R(0.0))) {
-        return GEAR_ERR_DIVERGED;
-    }
-    GEAR_COPY_CORE(&self->s, s);
-    ++self->n;
-    return GEAR_OK;
-}
-
-/* One row of the modal step: dm = g2 + g1 tout + b0 ma + b1 mb (F - I on
- * the pair; Tin, whose gain is (1, 0) on each pair, is added to the
- * pair's first row). */
+/* acc + a b: one multiply-add of the modal step (fused with
+ * GEAR_EXACT_FMA). */
 #if GEAR_EXACT_FMA
-#define MODAL_ROW(g2, g1, tout, b0, b1, ma, mb)                                \
-    GEAR_MAC(GEAR_MAC(GEAR_MAC(g2, g1, tout), b0, ma), b1, mb)
-/* acc + a.v over six terms */
-#define MODAL_DOT(acc, a, v0, v1, v2, v3, v4, v5)                              \
-    GEAR_MAC(GEAR_MAC(GEAR_MAC(GEAR_MAC(GEAR_MAC(GEAR_MAC(acc, (a)[0], v0),    \
-                                                 (a)[1], v1),                  \
-                                        (a)[2], v2),                           \
-                               (a)[3], v3),                                    \
-                      (a)[4], v4),                                             \
-             (a)[5], v5)
+#define MODAL_MAC(acc, a, b) GEAR_MAC(acc, a, b)
 #else
-#define MODAL_ROW(g2, g1, tout, b0, b1, ma, mb)                                \
-    (((g2) + (g1) * (tout)) + ((b0) * (ma) + (b1) * (mb)))
-#define MODAL_DOT(acc, a, v0, v1, v2, v3, v4, v5)                              \
-    ((((a)[0] * (v0) + (a)[1] * (v1)) + ((a)[2] * (v2) + (a)[3] * (v3))) +     \
-     (((a)[4] * (v4) + (a)[5] * (v5)) + (acc)))
+#define MODAL_MAC(acc, a, b) ((acc) + (a) * (b))
 #endif
-
-/* Advance s (its z slots holding the modal coordinates m) by one step of
- * the table's modal form: the three pairs (4 multiply-adds each), then th1
- * and w1 through the momentum identities in modal form, th1 = Th/J +
- * ks.m, w1 = L/J + kv.m, as gear_exact_advance_near does with k.z. u:
- * the torques in force and the rigid-body rows (gear_tick_set_inputs).
- * Returns its far flag. */
-GEAR_INLINE int modal_advance_near(gear_state *s, const gear_tick_table *t,
-                                   const gear_real *u)
-{
-    const gear_tick_modal *const mo = &t->mo;
-    const gear_real(*const B)[4] = mo->B;
-    const gear_real *const g1 = mo->G[1], *const g2 = mo->G[2];
-    const gear_real tin = u[0], tout = u[1];
-    gear_real *x = s->x;
-    const gear_real w1 = x[GEAR_X_W1];
-    const gear_real m0 = x[GEAR_X_S1], m1 = x[GEAR_X_D], m2 = x[GEAR_X_S2];
-    const gear_real m3 = x[GEAR_X_V1], m4 = x[GEAR_X_VD], m5 = x[GEAR_X_V2];
-    const gear_real d0 =
-        MODAL_ROW(g2[0], g1[0], tout, B[0][0], B[0][1], m0, m1) + tin;
-    const gear_real d1 =
-        MODAL_ROW(g2[1], g1[1], tout, B[0][2], B[0][3], m0, m1);
-    const gear_real d2 =
-        MODAL_ROW(g2[2], g1[2], tout, B[1][0], B[1][1], m2, m3) + tin;
-    const gear_real d3 =
-        MODAL_ROW(g2[3], g1[3], tout, B[1][2], B[1][3], m2, m3);
-    const gear_real d4 =
-        MODAL_ROW(g2[4], g1[4], tout, B[2][0], B[2][1], m4, m5) + tin;
-    const gear_real d5 =
-        MODAL_ROW(g2[5], g1[5], tout, B[2][2], B[2][3], m4, m5);
-    const gear_real n0 = m0 + d0, n1 = m1 + d1, n2 = m2 + d2;
-    const gear_real n3 = m3 + d3, n4 = m4 + d4, n5 = m5 + d5;
-    const gear_real dth =
-        MODAL_DOT(u[GEAR_Q_TH1], mo->hkv, m0, m1, m2, m3, m4, m5);
-    gear_real inc_th, inc_w;
-    x[GEAR_X_S1] = n0;
-    x[GEAR_X_D] = n1;
-    x[GEAR_X_S2] = n2;
-    x[GEAR_X_V1] = n3;
-    x[GEAR_X_VD] = n4;
-    x[GEAR_X_V2] = n5;
-#if GEAR_REAL_IS_FLOAT
-    /* the changes as stored (n - m is exact), as in the full step */
-    inc_th = MODAL_DOT(dth, mo->ks, n0 - m0, n1 - m1, n2 - m2, n3 - m3, n4 - m4,
-                       n5 - m5);
-    inc_w = MODAL_DOT(u[GEAR_Q_W1], mo->kv, n0 - m0, n1 - m1, n2 - m2, n3 - m3,
-                      n4 - m4, n5 - m5);
-#else
-    inc_th = MODAL_DOT(dth, mo->ks, d0, d1, d2, d3, d4, d5);
-    inc_w = MODAL_DOT(u[GEAR_Q_W1], mo->kv, d0, d1, d2, d3, d4, d5);
-#endif
-    return gear_exact_rigid(s, &t->c, w1, inc_th, inc_w);
-}
 
 /* The vibration block z in gear_x_index order (the slots of m too). */
-static const int ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
-                                GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
+static const unsigned char ZI[GEAR_NZ] = {GEAR_X_S1, GEAR_X_D,  GEAR_X_S2,
+                                          GEAR_X_V1, GEAR_X_VD, GEAR_X_V2};
 
 void gear_tick_modal_map(const gear_real (*M)[GEAR_NZ], const gear_real *x,
                          gear_real *out)
@@ -151,18 +67,80 @@ void gear_tick_modal_map(const gear_real (*M)[GEAR_NZ], const gear_real *x,
     }
 }
 
-/* The usual tick: the state in registers (a local gear_state whose address
- * never escapes). */
-int gear_tick_step_exact(gear_tick *self)
+/* The tick with a modal table: the three pairs in one loop (pair b's
+ * coordinates ma, mb in the slots x[1 + b], x[5 + b]; its coefficients
+ * contiguous, gear_tick_pair), each adding its terms to theta1's and w1's
+ * increments (the momentum identities in modal form, th1 = Th/J + ks.m,
+ * w1 = L/J + kv.m, as gear_exact_advance_near does with k.z; in float with
+ * the changes as stored, n - m, exact), then the compensated angle and
+ * rate. The new coordinates go to a local state, stored back unless w1 is
+ * not finite; theta1 out of [0, 2 pi) is wrapped by gear_wrap_angle_far
+ * (one revolution or more: NaN past the count's range, refused). */
+int gear_tick_step_modal(gear_tick *self)
 {
-    gear_state s;
-    int far;
-    if (!self->tab->mo.on) {
-        return self->tab->mo.full(self); /* gear_tick_step_full */
+    const gear_tick_table *const t = self->tab;
+    const gear_tick_pair *p = t->mo.p;
+    const gear_real tin = self->u[0], tout = self->u[1];
+    const gear_real *m = &self->s.x[GEAR_X_S1];
+    gear_real ath = self->u[GEAR_Q_TH1], aw = self->u[GEAR_Q_W1];
+    gear_real th, lo, w, wlo, hi, e;
+    gear_state n;
+    gear_real *o = &n.x[GEAR_X_S1];
+    int b;
+    for (b = 0; b < 3; ++b, ++p) {
+        const gear_real ma = m[b], mb = m[b + 4];
+        const gear_real da =
+            MODAL_MAC(MODAL_MAC(MODAL_MAC(p->g[1], p->g[0], tout), p->b[0], ma),
+                      p->b[1], mb) +
+            tin;
+        const gear_real db =
+            MODAL_MAC(MODAL_MAC(MODAL_MAC(p->g[3], p->g[2], tout), p->b[2], ma),
+                      p->b[3], mb);
+        const gear_real na = ma + da, nb = mb + db;
+        o[b] = na;
+        o[b + 4] = nb;
+        ath = MODAL_MAC(MODAL_MAC(ath, p->hkv[0], ma), p->hkv[1], mb);
+#if GEAR_REAL_IS_FLOAT
+        /* the changes as stored (n - m is exact), as in the full step */
+        ath = MODAL_MAC(MODAL_MAC(ath, p->ks[0], na - ma), p->ks[1], nb - mb);
+        aw = MODAL_MAC(MODAL_MAC(aw, p->kv[0], na - ma), p->kv[1], nb - mb);
+#else
+        ath = MODAL_MAC(MODAL_MAC(ath, p->ks[0], da), p->ks[1], db);
+        aw = MODAL_MAC(MODAL_MAC(aw, p->kv[0], da), p->kv[1], db);
+#endif
     }
-    GEAR_COPY_CORE(&s, &self->s);
-    far = modal_advance_near(&s, self->tab, self->u);
-    return gear_tick_step_end(self, &s, far);
+    th = self->s.x[GEAR_X_TH1];
+    lo = self->s.th1_lo;
+    w = self->s.x[GEAR_X_W1];
+    wlo = self->s.w1_lo;
+    gear_exact_h_w1(&t->c, w, wlo, ath, &hi, &e);
+    gear_angle_sum(&th, &lo, hi, e);
+    gear_rate_sum(&w, &wlo, aw);
+    n.x[GEAR_X_W1] = w;
+    if (!gear_tick_usual(th, w)) { /* rare */
+        n.x[GEAR_X_TH1] = th;
+        n.th1_lo = lo;
+        n.w1_lo = wlo;
+        n.rev = self->s.rev;
+        gear_wrap_angle_far(&n);
+        /* (read back: nothing kept in registers across the call) */
+        th = n.x[GEAR_X_TH1];
+        lo = n.th1_lo;
+        wlo = n.w1_lo;
+        w = n.x[GEAR_X_W1];
+        /* anything non-finite reaches th1 (through k.dz and h w1) or w1
+         * (the rates) within the step */
+        if (!(th >= GEAR_R(0.0)) || !gear_real_finite(w)) {
+            return GEAR_ERR_DIVERGED;
+        }
+        self->s.rev = n.rev;
+    }
+    self->s.x[GEAR_X_TH1] = th;
+    self->s.th1_lo = lo;
+    self->s.w1_lo = wlo;
+    GEAR_COPY_X_TAIL(self->s.x, n.x);
+    ++self->n;
+    return GEAR_OK;
 }
 
 static void rest(gear_tick *self)
@@ -186,8 +164,9 @@ int gear_tick_init_table_core(gear_tick *self, const gear_tick_table *tab)
     if (tab->magic != GEAR_TICK_MAGIC) {
         return GEAR_ERR_RANGE; /* the other build's table, or no table */
     }
-    if (!tab->mo.on && tab->mo.full == NULL) {
-        return GEAR_ERR_RANGE; /* no modal form and no full step named */
+    if (tab->mo.step == NULL ||
+        (tab->mo.on != 0u) != (tab->mo.step == gear_tick_step_modal)) {
+        return GEAR_ERR_RANGE; /* no step named, or not the form's */
     }
     rest(self);
     self->tab = tab;

@@ -35,13 +35,13 @@ static GEAR_NOINLINE int table_coef(gear_discrete_coef *c, gear_tick_modal *mo,
         gear_discrete_k(p, k);
         const size_t nreal =
             (size_t)((const char *)(&mo->W[GEAR_NZ - 1][GEAR_NZ - 1] + 1) -
-                     (const char *)&mo->B[0][0]) /
+                     (const char *)&mo->p[0].b[0]) /
             sizeof(gear_real);
         if (gear_modal_compute(E, k, h, mo) == 0 &&
-            !finite_reals(&mo->B[0][0], nreal)) {
+            !finite_reals(&mo->p[0].b[0], nreal)) {
             gear_zero_bytes(mo, sizeof *mo); /* beyond float: the full step */
         }
-        mo->full = gear_tick_step_full;
+        mo->step = mo->on ? gear_tick_step_modal : gear_tick_step_full;
     }
     return err;
 }

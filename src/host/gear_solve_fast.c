@@ -249,16 +249,24 @@ static void float_split(double h, float out[4])
 /* The table's modal form (gear_tick_modal), double values as put_rows. */
 static void put_tick_modal(FILE *f, const gear_tick_modal *mo, int is_float)
 {
-    fprintf(f, "        .on = %uu,\n", (unsigned)mo->on);
-    put_rows(f, "B", &mo->B[0][0], 3, 4, is_float);
-    put_rows(f, "G", &mo->G[0][0], GEAR_NU, GEAR_NZ, is_float);
-    put_reals(f, "ks", mo->ks, GEAR_NZ, is_float);
-    put_reals(f, "kv", mo->kv, GEAR_NZ, is_float);
-    put_reals(f, "hkv", mo->hkv, GEAR_NZ, is_float);
+    int b;
+    fprintf(f, "        .on = %uu,\n        .p = {\n", (unsigned)mo->on);
+    for (b = 0; b < 3; ++b) {
+        const gear_tick_pair *pr = &mo->p[b];
+        fputs("            {", f);
+        put_reals(f, "b", pr->b, 4, is_float);
+        put_reals(f, "g", pr->g, 4, is_float);
+        put_reals(f, "hkv", pr->hkv, 2, is_float);
+        put_reals(f, "ks", pr->ks, 2, is_float);
+        put_reals(f, "kv", pr->kv, 2, is_float);
+        fprintf(f, "            }%s\n", b < 2 ? "," : "");
+    }
+    fputs("        },\n", f);
     put_rows(f, "V", &mo->V[0][0], GEAR_NZ, GEAR_NZ, is_float);
     put_rows(f, "W", &mo->W[0][0], GEAR_NZ, GEAR_NZ, is_float);
-    /* the full step's code only for a table that needs it */
-    fprintf(f, "        .full = %s}};\n", mo->on ? "0" : "gear_tick_step_full");
+    /* the tick's step: the full step's code only for a table that needs it */
+    fprintf(f, "        .step = %s}};\n",
+            mo->on ? "gear_tick_step_modal" : "gear_tick_step_full");
 }
 
 /* The tick runtime's table (gear_tick.h) for one build: the double table's

@@ -101,6 +101,7 @@ START_TEST(exact_tick_equals_discrete_stepper)
     ck_assert_int_eq(gear_tick_table_compute(&tab, &P, 1e-3), GEAR_OK);
     ck_assert_uint_eq(tab.mo.on, 1u);
     tab.mo.on = 0u; /* the full step */
+    tab.mo.step = gear_tick_step_full;
     (void)run_beside_discrete(&tab, &P, 1e-3, 1);
 }
 END_TEST
@@ -238,11 +239,16 @@ START_TEST(table_checked_against_model)
     ck_assert_uint_ne(gear_tick_fingerprint(&P, 1000u),
                       gear_tick_fingerprint(&P, 999u));
     bad = gearc_tick_table;
-    bad.mo.on = 0u; /* no modal form, and no full step named (0) */
-    ck_assert(gearc_tick_table.mo.on == 1u && bad.mo.full == NULL);
+    bad.mo.on = 0u; /* no modal form, and no full step named (the modal) */
+    ck_assert(gearc_tick_table.mo.on == 1u &&
+              bad.mo.step == gear_tick_step_modal);
     ck_assert_int_eq(gear_tick_init_table(&tk, &bad, NULL), GEAR_ERR_RANGE);
-    bad.mo.full = gear_tick_step_full;
+    bad.mo.step = NULL; /* no step named at all */
+    ck_assert_int_eq(gear_tick_init_table(&tk, &bad, NULL), GEAR_ERR_RANGE);
+    bad.mo.step = gear_tick_step_full;
     ck_assert_int_eq(gear_tick_init_table(&tk, &bad, NULL), GEAR_OK);
+    bad.mo.on = 1u; /* a modal form that names the full step */
+    ck_assert_int_eq(gear_tick_init_table(&tk, &bad, NULL), GEAR_ERR_RANGE);
     bad = gearc_tick_table;
     bad.magic ^= 0xcu; /* the other real type: 4 <-> 8 */
     ck_assert_int_eq(gear_tick_init_table(&tk, &bad, NULL), GEAR_ERR_RANGE);

@@ -94,7 +94,7 @@ void gear_wrap_angle_far(gear_state *s)
             break;
         }
         k = floor_real(k);
-        if (k == GEAR_R(0.0)) {
+        if (!(k < GEAR_R(0.0)) && !(k > GEAR_R(0.0))) { /* k is 0 */
             k = x < GEAR_R(0.0) ? GEAR_R(-1.0) : GEAR_R(1.0);
         }
         dk = real_to_i64(k);

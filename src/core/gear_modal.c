@@ -518,15 +518,15 @@ int gear_modal_compute(double *E, const double k[3], double h,
     for (j = 0; j < N; ++j) {
         /* m_j (pair b = j / 2, row r = j % 2) in the state's slot of s_b
          * (r = 0) or v_b (r = 1): V's columns and W's rows in slot order */
-        const int b = j / 2, r = j % 2, slot = b + 3 * r;
+        const int b = j / 2, r = j % 2, slot = b + 3 * r, row = 2 * r;
         gear_tick_pair *const pr = &mo->p[b];
         double ks = 0.0, kv = 0.0;
         for (i = 0; i < N; ++i) {
             mo->V[i][slot] = (gear_real)V[i * N + j];
             mo->W[slot][i] = (gear_real)W[j * LD + i];
         }
-        pr->g[2 * r] = (gear_real)G[1 * N + j];     /* Tout */
-        pr->g[2 * r + 1] = (gear_real)G[2 * N + j]; /* the constant */
+        pr->g[row] = (gear_real)G[N + j];         /* Tout */
+        pr->g[row + 1] = (gear_real)G[2 * N + j]; /* the constant */
         for (i = 0; i < 3; ++i) {
             ks += k[i] * V[i * N + j];
             kv += k[i] * V[(i + 3) * N + j];

@@ -98,6 +98,11 @@ gear_fw_min(rk4 m4f_float GEAR_ARM_M4F_FLAGS)
 gear_fw_min(rk4_table m4f_float GEAR_ARM_M4F_FLAGS)
 gear_fw_min(exact m3_float GEAR_ARM_M3_FLAGS)
 gear_fw_min(exact m0p_float GEAR_ARM_M0P_FLAGS)
+# the RK4 apps on the other targets: the README table's RK4 rows per target
+gear_fw_min(rk4 m3_float GEAR_ARM_M3_FLAGS)
+gear_fw_min(rk4_table m3_float GEAR_ARM_M3_FLAGS)
+gear_fw_min(rk4 m0p_float GEAR_ARM_M0P_FLAGS)
+gear_fw_min(rk4_table m0p_float GEAR_ARM_M0P_FLAGS)
 gear_fw_min(params m4f_float GEAR_ARM_M4F_FLAGS)
 gear_fw_min(params m0p_float GEAR_ARM_M0P_FLAGS)
 

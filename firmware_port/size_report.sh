@@ -142,7 +142,8 @@ echo "   model RAM (float) $ram B <= 256:     $(verdict "$ram" 256)"
 
 # --- issue 11's figures, one line each: figure: NAME = VALUE UNIT (target T) ---
 for img in min_exact_m4f_float min_exact_m3_float min_exact_m0p_float \
-    min_params_m4f_float min_params_m0p_float min_rk4_m4f_float min_rk4_table_m4f_float; do
+    min_params_m4f_float min_params_m0p_float min_rk4_m4f_float min_rk4_table_m4f_float \
+    min_rk4_m3_float min_rk4_table_m3_float min_rk4_m0p_float min_rk4_table_m0p_float; do
     "$FW/run_qemu.sh" --icount "$B/gear_fw_$img.elf" 2>/dev/null >"$B/bench_$img.txt"
 done
 get() { sed -n "s/^bench: $2=//p" "$B/bench_$1.txt"; }
@@ -211,7 +212,13 @@ col() { # TARGET (m4f_float, m3_float, m0p_float): the table's cells, a row a li
     echo "$(num "$newt")|-|-"
     echo "$(num "$(get "$t" instr_exact_set_inputs_refused)")|-|-"
     echo "$(num "$(get "$e" min_exact_read)")|$(get "$e" stack_read)|$(hexsum "$e" '^gear_tick_read')"
-    echo "$(sz "$e")|$(probe_size float gear_probe_tick)"
+    # RK4 (min/min_rk4.c from parameters, min/min_rk4_table.c from the table)
+    r="min_rk4_$t"; rt="min_rk4_table_$t"
+    echo "$(num "$(get "$rt" min_rk4_table_init)")|$(get "$rt" stack_min_rk4_table_init)|$(hexsum "$rt" '^gear_tick_init_rk4_table')"
+    echo "$(num "$(get "$r" min_rk4_init)")|$(get "$r" stack_min_rk4_init)|$(( $(sz "$r") - $(sz "$rt") ))"
+    echo "$(num "$(sed -n 's/^bench: instr_per_rk4_step=//p' "$B/bench_$t.txt")")|-|-"
+    echo "$(num "$(get "$rt" min_rk4_table_tick)")|$(get "$rt" stack_min_rk4_table_tick)|$(hexsum "$rt" '^(gear_tick_step|step_linear(_only)?|gear_rk4_advance_linear|gear_state_finite|gear_wrap_angle_far)$')"
+    echo "$(sz "$e")|$(probe_size float gear_probe_tick)|$(sz "$rt")"
 }
 table="$B/firmware_table.md"
 {
@@ -219,7 +226,10 @@ table="$B/firmware_table.md"
     echo "Measured under QEMU \`-icount\` (instructions; \`-O2\`, Table 1, 1 ms tick,"
     echo "exported table), stack painted below the stack pointer (bytes, interrupts"
     echo "masked), flash from the linked exact-only image \`min/min_exact.c\` (bytes of"
-    echo "the call's functions; from parameters: \`min/min_params.c\`'s extra core)."
+    echo "the call's functions; from parameters: \`min/min_params.c\`'s extra core);"
+    echo "RK4 rows from the linear RK4 images \`min/min_rk4_table.c\` (the exported"
+    echo "RK4 table) and \`min/min_rk4.c\` (from parameters: its extra core over the"
+    echo "table app), the substep from the full image (\`gear_rk4_step\`, generic)."
     echo "Worst case: the slowest path measured (a tick that wraps the angle by more"
     echo "than a revolution); soft float's cost also depends on the operands."
     echo ""
@@ -235,24 +245,25 @@ table="$B/firmware_table.md"
         "\`gear_tick_set_inputs\` (new torque: its exact cost)|yes" \
         "new-torque tick (\`set_inputs\` + \`step\`)|yes" \
         "\`gear_tick_set_inputs\` refused (NaN)|yes" \
-        "\`gear_tick_read\`|yes"; do
+        "\`gear_tick_read\`|yes" \
+        "RK4: \`gear_tick_init_rk4_table\` (exported RK4 table)|no" \
+        "RK4: \`gear_model_init\` + \`gear_tick_init_rk4_linear\` (from parameters)|no" \
+        "RK4: one substep (\`gear_rk4_step\`, Table 1 h = 0.1 ms / 59)|yes" \
+        "RK4: \`gear_tick_step\`, 1 ms tick (587 linear substeps)|yes"; do
         i=$((i + 1))
         a="$(sed -n "${i}p" "$B/col_m4f.txt")"; b="$(sed -n "${i}p" "$B/col_m3.txt")"; c="$(sed -n "${i}p" "$B/col_m0p.txt")"
         echo "| ${label%|*} | ${label##*|} | $(echo "$a|$b|$c" | sed 's/|/ | /g') |"
     done
-    a="$(sed -n 10p "$B/col_m4f.txt")"; b="$(sed -n 10p "$B/col_m3.txt")"; c="$(sed -n 10p "$B/col_m0p.txt")"
+    a="$(sed -n 14p "$B/col_m4f.txt")"; b="$(sed -n 14p "$B/col_m3.txt")"; c="$(sed -n 14p "$B/col_m0p.txt")"
     echo ""
-    echo "Core flash of the exact-only app: ${a%|*} B (M4F), ${b%|*} B (M3), ${c%|*} B"
+    echo "Core flash of the exact-only app: ${a%%|*} B (M4F), ${b%%|*} B (M3), ${c%%|*} B"
     echo "(M0+); with the table from parameters: $(sz min_params_m4f_float) B (M4F; plus"
-    echo "libgcc's soft double and libm's ldexp). RAM: \`gear_tick\` ${a#*|} B (the"
-    echo "table is const, in flash). RK4 substep (M4F float): $ff instructions; core"
-    echo "flash of a linear RK4 app (\`min/min_rk4.c\`): $(sz min_rk4_m4f_float) B; its boot"
-    echo "(\`gear_model_init\` + \`gear_tick_init_rk4_linear\`: the stability guard in"
-    echo "software double) takes $(num "$(get min_rk4_m4f_float min_rk4_init)") instructions and $(get min_rk4_m4f_float stack_min_rk4_init) B of stack,"
-    echo "a 1 ms tick $(num "$(get min_rk4_m4f_float min_rk4_tick)") instructions ($(get min_rk4_m4f_float stack_min_rk4_tick) B of stack)."
-    echo "From the table \`gearc --export-discrete\` writes (\`gearc_tick_rk4_table\`:"
-    echo "coefficients and substep checked on the host; \`gear_tick_init_rk4_table\`,"
-    echo "\`min/min_rk4_table.c\`): core flash $(sz min_rk4_table_m4f_float) B, boot $(num "$(get min_rk4_table_m4f_float min_rk4_table_init)") instructions, the same ticks."
+    echo "libgcc's soft double and libm's ldexp). RAM: \`gear_tick\` $(echo "$a" | cut -d'|' -f2) B (the"
+    echo "table is const, in flash). Core flash of a linear RK4 app from the exported"
+    echo "RK4 table (\`gearc_tick_rk4_table\`: coefficients and substep checked on the"
+    echo "host; \`min/min_rk4_table.c\`): ${a##*|} B (M4F), ${b##*|} B (M3), ${c##*|} B (M0+); from"
+    echo "parameters (\`min/min_rk4.c\`: \`gear_model_init\`'s stability guard in software"
+    echo "double): $(sz min_rk4_m4f_float) B (M4F). Both start the same ticks (the same state hash)."
     echo "ISR: \`set_inputs\`, \`step\` and \`read\` are bounded (no data-dependent loop)"
     echo "and may run in an interrupt handler; the init calls may not (the table"
     echo "from parameters takes $(num "$(get min_params_m4f_float min_params_init)") instructions on the M4F)."

@@ -278,7 +278,8 @@ main() {
             "$CMP" norm "$OUT/tick_accuracy_$r.csv" "$OUT/tick_accuracy_double.csv" 1e-6
     done
     for img in min_exact_m4f_float min_exact_m3_float min_exact_m0p_float min_rk4_m4f_float \
-        min_rk4_table_m4f_float min_params_m4f_float min_params_m0p_float; do
+        min_rk4_table_m4f_float min_params_m4f_float min_params_m0p_float \
+        min_rk4_m3_float min_rk4_table_m3_float min_rk4_m0p_float min_rk4_table_m0p_float; do
         check "minimal app $img runs (README's firmware example)" sh -c \
             "\"$FW/run_qemu.sh\" \"$B/gear_fw_$img.elf\" 2>&1 | grep -q ': ok'"
     done

@@ -249,7 +249,8 @@ static inline gear_real gear_i64_to_real(int64_t v)
     const uint64_t a = v < 0 ? (uint64_t)0 - (uint64_t)v : (uint64_t)v;
     const gear_real m = (gear_real)(int32_t)(a >> 31) * GEAR_R(2147483648.0) +
                         (gear_real)(int32_t)(a & 0x7fffffffu);
-    return v < 0 ? -m : m;
+    /* (-1) m is -m exactly: one conversion for both signs */
+    return (v < 0 ? GEAR_R(-1.0) : GEAR_R(1.0)) * m;
 #else
     return (gear_real)v;
 #endif

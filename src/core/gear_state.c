@@ -75,41 +75,43 @@ static gear_real floor_real(gear_real k)
 void gear_wrap_angle_far(gear_state *s)
 {
     int pass;
-    /* k = floor(x / 2 pi) is exact to a revolution or two for moderate x
-     * and to x's own ulp beyond: two passes and one correction suffice
-     * (four passes, then x must be in range) */
-    for (pass = 0;; ++pass) {
-        const gear_real x = s->x[GEAR_X_TH1];
-        gear_real k, p, e, sum, err;
-        int64_t dk;
-        if (!gear_real_finite(x) || !gear_real_finite(s->th1_lo)) {
-            break;
+    /* (x and th1_lo stay finite below: |k| <= 2^62) */
+    if (gear_real_finite(s->x[GEAR_X_TH1]) && gear_real_finite(s->th1_lo)) {
+        /* k = floor(x / 2 pi) is exact to a revolution or two for moderate
+         * x and to x's own ulp beyond: two passes and one correction
+         * suffice (four passes, then x must be in range) */
+        for (pass = 0;; ++pass) {
+            const gear_real x = s->x[GEAR_X_TH1];
+            gear_real k, p, e, sum, err;
+            int64_t dk;
+            if (gear_angle_in_range(x)) {
+                return;
+            }
+            k = x * R_INV_TWO_PI;
+            if (pass == 4 || !(GEAR_FABS(k) <= (gear_real)GEAR_REV_MAX)) {
+                break;
+            }
+            /* at least one revolution off: a floor of 0 (x just past
+             * 2 pi, or k of a tiny negative x rounded to -0) is one */
+            k = floor_real(k);
+            if (!(k < GEAR_R(0.0)) && !(k > GEAR_R(0.0))) {
+                /* (+-1 from x's sign without a constant per branch) */
+                k = GEAR_R(1.0) - (gear_real)(2 * (x < GEAR_R(0.0)));
+            }
+            dk = real_to_i64(k);
+            /* |rev|, |dk| <= 2^62: the sum as uint64_t, in range when
+             * |rev + dk| <= 2^62 */
+            if ((uint64_t)s->rev + (uint64_t)dk + (uint64_t)GEAR_REV_MAX >
+                2u * (uint64_t)GEAR_REV_MAX) {
+                break;
+            }
+            /* x - k 2 pi: k HI exactly as p + e, x - p exactly (two-sum) */
+            gear_two_prod(k, GEAR_TWO_PI_HI, &p, &e);
+            gear_two_sum(x, -p, &sum, &err);
+            gear_two_sum(sum, ((s->th1_lo + err) - e) - k * GEAR_TWO_PI_LO,
+                         &s->x[GEAR_X_TH1], &s->th1_lo);
+            s->rev += dk;
         }
-        if (gear_angle_in_range(x)) {
-            return;
-        }
-        k = x * R_INV_TWO_PI;
-        if (pass == 4 ||
-            !(k <= (gear_real)GEAR_REV_MAX && k >= -(gear_real)GEAR_REV_MAX)) {
-            break;
-        }
-        k = floor_real(k);
-        if (!(k < GEAR_R(0.0)) && !(k > GEAR_R(0.0))) { /* k is 0 */
-            k = x < GEAR_R(0.0) ? GEAR_R(-1.0) : GEAR_R(1.0);
-        }
-        dk = real_to_i64(k);
-        /* |rev|, |dk| <= 2^62: the sum as uint64_t, in range when
-         * |rev + dk| <= 2^62 */
-        if ((uint64_t)s->rev + (uint64_t)dk + (uint64_t)GEAR_REV_MAX >
-            2u * (uint64_t)GEAR_REV_MAX) {
-            break;
-        }
-        /* x - k 2 pi: k HI exactly as p + e, x - p exactly (two-sum) */
-        gear_two_prod(k, GEAR_TWO_PI_HI, &p, &e);
-        gear_two_sum(x, -p, &sum, &err);
-        gear_two_sum(sum, ((s->th1_lo + err) - e) - k * GEAR_TWO_PI_LO,
-                     &s->x[GEAR_X_TH1], &s->th1_lo);
-        s->rev += dk;
     }
     /* the state past the count's range, or not finite: NaN, so that the
      * caller's gear_state_finite() stops the run (never a wrapped count) */

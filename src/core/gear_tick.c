@@ -26,19 +26,17 @@ static int in_range(gear_real v, gear_real max)
     return v <= max && v >= -max;
 }
 
-/* set_inputs past the fast path: a refused torque, or the RK4 stepper. */
+/* set_inputs past the fast path: a refused torque, or the RK4 stepper
+ * (EXACT with both torques finite and in range took the fast path). */
 GEAR_NOINLINE static int set_inputs_other(gear_tick *self, gear_real tin_Nm,
                                           gear_real tout_Nm)
 {
-    const gear_real max =
-        self->tab != NULL ? self->tab->torque_max : self->rk->torque_max;
-    if (!(tin_Nm - tin_Nm >= GEAR_R(0.0)) ||
-        !(tout_Nm - tout_Nm >= GEAR_R(0.0))) {
+    if (!gear_real_finite(tin_Nm) || !gear_real_finite(tout_Nm)) {
         return GEAR_ERR_NONFINITE;
     }
-    if (!in_range(tin_Nm, max) || !in_range(tout_Nm, max) ||
-        self->tab != NULL) {
-        return GEAR_ERR_RANGE; /* (EXACT in range took the fast path) */
+    if (self->tab != NULL || !in_range(tin_Nm, self->rk->torque_max) ||
+        !in_range(tout_Nm, self->rk->torque_max)) {
+        return GEAR_ERR_RANGE;
     }
     self->rk->set_torques(self->rk, tin_Nm, tout_Nm);
     return GEAR_OK;
@@ -120,35 +118,39 @@ void gear_tick_get_state(const gear_tick *self, gear_state *out)
 
 void gear_tick_read(const gear_tick *self, gear_tick_out *out)
 {
-    gear_real z[GEAR_NX];
-    const gear_real *x = self->s.x;
+    gear_real z[GEAR_NX], base[2];
+    const gear_real *x = self->s.x; /* (z slots: with a modal table z) */
+    const gear_tick_table *const tab = self->tab;
     gear_real rho, inv_rg;
-    if (is_modal(self)) {
-        z[GEAR_X_TH1] = x[GEAR_X_TH1];
-        z[GEAR_X_W1] = x[GEAR_X_W1];
-        gear_tick_modal_map(self->tab->mo.V, x, z); /* z = V m */
-        x = z;
-    }
-    if (self->tab != NULL) {
-        rho = self->tab->rho;
-        inv_rg = self->tab->inv_rg;
-        out->mesh_force =
-            self->tab->kmb * x[GEAR_X_D] + self->tab->qmb * x[GEAR_X_VD];
+    int i;
+    if (tab != NULL) {
+        if (tab->mo.on) {
+            gear_tick_modal_map(tab->mo.V, x, z); /* z = V m */
+            x = z;
+        }
+        rho = tab->rho;
+        inv_rg = tab->inv_rg;
+        out->mesh_force = tab->kmb * x[GEAR_X_D] + tab->qmb * x[GEAR_X_VD];
     } else {
         rho = self->rk->rho;
         inv_rg = self->rk->inv_rg;
         out->mesh_force = self->rk->mesh_force(self->rk->model, x);
     }
     out->theta1_rev = self->s.rev;
-    out->theta1_in_rev = x[GEAR_X_TH1] + self->s.th1_lo;
-    out->theta[0] =
-        gear_i64_to_real(self->s.rev) * R_TWO_PI + out->theta1_in_rev;
-    out->theta[1] = out->theta[0] - x[GEAR_X_S1];
-    out->theta[2] = rho * out->theta[1] - x[GEAR_X_D] * inv_rg;
-    out->theta[3] = out->theta[2] - x[GEAR_X_S2];
-    out->omega[0] = x[GEAR_X_W1] + self->s.w1_lo;
-    out->omega[1] = out->omega[0] - x[GEAR_X_V1];
-    out->omega[2] = rho * out->omega[1] - x[GEAR_X_VD] * inv_rg;
-    out->omega[3] = out->omega[2] - x[GEAR_X_V2];
+    out->theta1_in_rev = self->s.x[GEAR_X_TH1] + self->s.th1_lo;
+    base[0] = gear_i64_to_real(self->s.rev) * R_TWO_PI + out->theta1_in_rev;
+    base[1] = self->s.x[GEAR_X_W1] + self->s.w1_lo;
+    for (i = 0; i < 2; ++i) {
+        /* the angles from (s1, d, s2), then the rates from (v1, vd, v2) */
+        const gear_real *const r = &x[GEAR_X_S1 + 4 * i];
+        gear_real *const o = i == 0 ? out->theta : out->omega;
+        gear_real a = base[i];
+        o[0] = a;
+        a -= r[0];
+        o[1] = a;
+        a = rho * a - r[1] * inv_rg;
+        o[2] = a;
+        o[3] = a - r[2];
+    }
     out->mesh_deflection = x[GEAR_X_D];
 }

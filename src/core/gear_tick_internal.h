@@ -10,7 +10,8 @@
 #include "gear_compensated.h"
 
 /* The modal form's change of coordinates (gear_tick_exact.c): out's z
- * slots = M times x's z slots (M: V or W of gear_tick_modal); only a tick
+ * slots = M times x's z slots (M: V or W of gear_tick_modal; out and x
+ * distinct arrays); only a tick
  * with a modal table calls it. Declared weak where the toolchain has weak
  * references (GCC, clang on ELF): gear_tick_exact.c, which only
  * gear_tick_init_table brings in, then stays out of an application that

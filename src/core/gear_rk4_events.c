@@ -121,15 +121,18 @@ static void segment(const gear_model *m, gear_model *mf, int *have_mf,
                     gear_rk4 *rk, gear_time t, gear_real H, gear_real h_lo)
 {
     gear_state *s = &rk->s;
-    gear_state trial = *s, end;
     const int p0 = gear_mesh_piece(m, s->x);
+    const gear_state start = *s;
+    gear_state trial, end;
     gear_real anchor_u = GEAR_R(0.0);
     int piece = p0, anchored = 0, split;
-    gear_rk4_stage_advance(&trial, m, t, H, h_lo);
-    if (trial_in(m, &trial, p0, rk)) {
-        *s = trial; /* no piece change: the plain step */
-        return;
+    /* the plain step, in place (one copy of the state kept, not two) */
+    gear_rk4_stage_advance(s, m, t, H, h_lo);
+    if (trial_in(m, s, p0, rk)) {
+        return; /* no piece change: the plain step */
     }
+    trial = *s;
+    *s = start;
 #if GEAR_NQ > 0
     rk->end_piece = -1; /* the end not evaluated (a later piece may) */
 #endif

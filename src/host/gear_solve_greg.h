@@ -1,5 +1,5 @@
 /*
- * gear_solve_greg.h - private to gear_solve_energy.c: Gregory's rule over
+ * gear_solve_greg.h - private to gear_solve_energy*.c: Gregory's rule over
  * stretches of points at one spacing (the trapezoid sum with end
  * corrections from the 1st..6th differences, exact to degree 7), summed
  * with Neumaier's compensation.
@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stddef.h>
+#include <string.h>
 
 #define GREG_K 6            /* end corrections up to the 6th differences */
 #define GREG_P (GREG_K + 1) /* points used at each end */
@@ -70,16 +71,13 @@ static inline void greg_add(greg_sum *g, const double s[GREG_F], uint64_t count)
     g->n += count;
 }
 
-/* One point (counted in the sums when sum is set). */
+/* Point n of the stretch kept for the end corrections (f: the caller's,
+ * not in g): in the ring, and among the first GREG_P in the head. */
 static inline void greg_keep(greg_sum *g, const double f[GREG_F], uint64_t n)
 {
-    double *t = g->tail[n % GREG_RING];
-    int j;
-    for (j = 0; j < GREG_F; ++j) {
-        t[j] = f[j];
-        if (n < GREG_P) {
-            g->head[n][j] = f[j];
-        }
+    memcpy(g->tail[n % GREG_RING], f, sizeof g->tail[0]);
+    if (n < GREG_P) {
+        memcpy(g->head[n], f, sizeof g->head[0]);
     }
 }
 

@@ -30,9 +30,8 @@ static inline void works_of(const gear_model *m, const gear_real *y, double tin,
  * qmb (d' - e'), and the part that d' = 0 removes is still qmb d'. */
 static inline double damping_of(const gear_model *m, int piece, double vd)
 {
-    const int undamped = m->mesh.on &&
-                         (m->mesh.damp_contact || m->mesh.sep_force) &&
-                         (piece & GEAR_PIECE_DEAD) != 0;
+    const int undamped = (piece & GEAR_PIECE_DEAD) != 0 && m->mesh.on &&
+                         (m->mesh.damp_contact || m->mesh.sep_force);
     return undamped ? 0.0 : (double)m->qmb * vd;
 }
 

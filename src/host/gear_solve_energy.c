@@ -255,12 +255,19 @@ int gear_energy_rows_propagator(const gear_run *r, gear_discrete *ds,
         const uint64_t n_pts = k > 0 ? per_row : 1u;
         const uint64_t plain =
             g->n >= GREG_P && n_pts > GREG_RING ? n_pts - GREG_RING : 0u;
-        for (i = 0; i < plain; ++i) {
+        i = 0;
+        if (plain > 0u) { /* the sums in locals, not in s, while stepping */
             const gear_real *x = ds->s.x;
-            gear_discrete_step(ds);
-            s[0] += (double)x[GEAR_X_V1] * (double)x[GEAR_X_V1];
-            s[1] += (double)x[GEAR_X_V2] * (double)x[GEAR_X_V2];
-            s[2] += (double)x[GEAR_X_VD] * (double)x[GEAR_X_VD];
+            double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+            for (; i < plain; ++i) {
+                gear_discrete_step(ds);
+                s0 += (double)x[GEAR_X_V1] * (double)x[GEAR_X_V1];
+                s1 += (double)x[GEAR_X_V2] * (double)x[GEAR_X_V2];
+                s2 += (double)x[GEAR_X_VD] * (double)x[GEAR_X_VD];
+            }
+            s[0] = s0;
+            s[1] = s1;
+            s[2] = s2;
         }
         for (; i < n_pts; ++i) {
             const gear_real *x = ds->s.x;

@@ -322,12 +322,12 @@ typedef struct gear_model {
     void (*quad)(const struct gear_model *m, const gear_real *y,
                  gear_real tin_Nm, gear_real tout_Nm, gear_real *f);
     void *quad_ctx; /* (rw) for quad's own use */
-    /* (rw) 0 (the default): quad on every stage. 1: for a caller that
-     * integrates on the run's points itself (the host's --summary): quad
-     * only on the substeps that the event stepper takes with a frozen mesh
-     * piece (a plain step's stages cost nothing more), and the event
-     * stepper keeps the mesh force and piece it evaluates at a plain
-     * step's end (gear_rk4.end_piece, end_force). */
+    /* (rw) 0 (the default): quad on every stage. 1 (with quad set): for a
+     * caller that integrates on the run's points itself (the host's
+     * --summary): quad only on the substeps that the event stepper takes
+     * with a frozen mesh piece (a plain step's stages cost nothing more),
+     * and the event stepper keeps the mesh force and piece it evaluates
+     * at a plain step's end (gear_rk4.end_piece, end_force). */
     int quad_frozen_only;
 #endif
 } gear_model;

@@ -100,7 +100,7 @@ static int trial_in(const gear_model *m, const gear_state *trial, int p0,
                     gear_rk4 *rk)
 {
 #if GEAR_NQ > 0
-    if (m->quad_frozen_only) {
+    if (m->quad != NULL && m->quad_frozen_only) {
         int p1;
         const gear_real f1 = gear_mesh_force_piece(m, trial->x, &p1);
         if (p1 != p0) {

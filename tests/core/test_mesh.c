@@ -11,7 +11,9 @@
  *    be 1st order.
  *  - quad_frozen_only: the quadrature hook only on the event stepper's
  *    frozen substeps, the same states and integrals bit for bit, and the
- *    kept end of a plain step (end_piece, end_force) the mesh's own.
+ *    kept end of a plain step (end_piece, end_force) the mesh's own; the
+ *    quadratures of a split step those of the substeps kept (the regula
+ *    falsi's trials run without them): they tile the step.
  *  - examples/backlash_ks.params (single-sided impacts; and double-sided
  *    with b = 2 um) against a tight ARKode solution (rtol 1e-12): the
  *    contact-loss fraction equal, the peak mesh force to 1e-8, the
@@ -332,6 +334,22 @@ static void count_quad(const gear_model *m, const gear_real *y,
     }
 }
 
+/* The frozen substeps' quadratures are those of the substeps kept (the
+ * regula falsi's trials run without them): with f = 1 on a frozen stage,
+ * a split step integrates to its length h (its substeps tile it), or 0
+ * when a grazing step keeps its plain trial. */
+static void unit_quad(const gear_model *m, const gear_real *y, gear_real tin_Nm,
+                      gear_real tout_Nm, gear_real *f)
+{
+    int i;
+    (void)y;
+    (void)tin_Nm;
+    (void)tout_Nm;
+    for (i = 0; i < GEAR_NQ; ++i) {
+        f[i] = m->mesh.piece >= 0 ? GEAR_R(1.0) : GEAR_R(0.0);
+    }
+}
+
 /* n steps of m with count_quad, quad_frozen_only off and on side by side:
  * the states and quadratures bit for bit the same, no call on a plain
  * stage, and each kept end (end_piece >= 0) the mesh's own evaluation of
@@ -339,16 +357,28 @@ static void count_quad(const gear_model *m, const gear_real *y,
 static void frozen_only_case(const gear_model *m, const gear_state *s0,
                              double h, long n, long *splits)
 {
-    gear_model ma = *m, mb = *m;
-    gear_rk4 a, b;
-    long i, frozen_a = 0, frozen_b = 0;
+    gear_model ma = *m, mb = *m, mu = *m;
+    gear_rk4 a, b, u;
+    long i, frozen_a = 0, frozen_b = 0, whole = 0;
     ma.quad = mb.quad = count_quad;
     mb.quad_frozen_only = 1;
+    mu.quad = unit_quad;
     ck_assert_int_eq(gear_rk4_init(&a, &ma, s0, h, 0.0), GEAR_OK);
     ck_assert_int_eq(gear_rk4_init(&b, &mb, s0, h, 0.0), GEAR_OK);
+    ck_assert_int_eq(gear_rk4_init(&u, &mu, s0, h, 0.0), GEAR_OK);
     *splits = 0;
     for (i = 0; i < n; ++i) {
+        const gear_time t = gear_rk4_time(&u), c = u.next_corner;
         long before;
+        memset(u.s.q, 0, sizeof u.s.q);
+        gear_rk4_step(&u);
+        if (!(c > t && c < t + h)) { /* no corner inside: 0 or the step */
+            ck_assert_msg(u.s.q[0] == GEAR_R(0.0) ||
+                              fabs((double)u.s.q[0] - h) <= 1e-12 * h,
+                          "frozen substeps integrate to %.9g of h",
+                          (double)u.s.q[0] / h);
+            whole += u.s.q[0] > GEAR_R(0.0);
+        }
         quad_frozen = quad_plain = 0;
         gear_rk4_step(&a);
         frozen_a += quad_frozen;
@@ -371,6 +401,7 @@ static void frozen_only_case(const gear_model *m, const gear_state *s0,
         }
     }
     ck_assert_int_eq(frozen_a, frozen_b);
+    ck_assert_int_gt(whole, 0);
 }
 
 START_TEST(frozen_only_quadrature_and_kept_end)

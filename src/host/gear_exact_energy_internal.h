@@ -22,15 +22,16 @@
 /* The block's variables in gear_x_index order, the rates last three. */
 extern const int gear_ex_z_of[GEAR_EX_NZ];
 
-/* The three forms w^T P_i w (i = 0, 1, 2: v1, vd, v2) side by side: per
+/* The three forms of the P_i (i = 0, 1, 2: v1, vd, v2) side by side: per
  * pair a <= b of w (21) the three coefficients (off the diagonal doubled)
- * and a zero, so that they go two by two (SSE2). */
+ * and a zero, so that they go two by two (SSE2). gear_ex_diff_forms: q_i =
+ * a^T P_i a - b^T P_i b as (a - b)^T P_i (a + b) (no difference of two
+ * large forms); q[3] = 0. */
 #define GEAR_EX_NPZ (GEAR_EX_NZ * (GEAR_EX_NZ + 1) / 2)
 typedef double gear_ex_forms3[GEAR_EX_NPZ][4];
 void gear_ex_pack3(double P[3][GEAR_EX_NZ][GEAR_EX_NZ], gear_ex_forms3 out);
-/* q[3]: 0 */
-void gear_ex_quad_forms(const gear_ex_forms3 f, const double w[GEAR_EX_NZ],
-                        double q[4]);
+void gear_ex_diff_forms(const gear_ex_forms3 f, const double a[GEAR_EX_NZ],
+                        const double b[GEAR_EX_NZ], double q[4]);
 
 typedef struct exact_energy {
     double P[3][GEAR_EX_NZ][GEAR_EX_NZ]; /* for v1, vd, v2, on w / scale */
@@ -52,13 +53,13 @@ int gear_ex_solve3(const double *m, const double rhs[3], double x[3]);
 
 /* Inputs linear between the profiles' corners (no sine): the piece from
  * ta, u = al + be s (s = t - ta; Tin, Tout, 1); the particular solution
- * p0 + p1 s (its rates constant: p1's are 0); w = z - p at ta and its
- * P-forms; r = ra + r1 s + r2 s^2 (r = w1 - k.v). */
+ * p0 + p1 s (its rates constant: p1's are 0); w = z - p at ta; r = ra + r1 s +
+ * r2 s^2 (r = w1 - k.v). */
 typedef struct ex_piece {
     gear_time ta;
     double al[3], be[3];
     double p0[GEAR_EX_NZ], p1[GEAR_EX_NZ], wa[GEAR_EX_NZ];
-    double qa[4], ra, r1, r2;
+    double ra, r1, r2;
 } ex_piece;
 
 /* The moments of e^{As} over [0, tau]: E = e^{tau A}, N[k] = int s^k e^{As}
@@ -114,7 +115,15 @@ typedef struct ex_rows {
 /* Shared by gear_solve_exact_profile.c (the set-up, the run) and
  * gear_solve_exact_pieces.c (the terms). */
 int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e);
+/* Torque c's forced response to amp sin(w t) on the block (A = its A):
+ * z = X sin + Y cos; 0, or -1 (w = 0, or A^2 + w^2 I singular). */
+int gear_ex_forced(const ex_model *x, double A[GEAR_EX_NZ][GEAR_EX_NZ], int c,
+                   double w, double amp, double X[GEAR_EX_NZ],
+                   double Y[GEAR_EX_NZ]);
 void gear_ex_moments(const exact_energy *e, double tau, ex_moments *o);
+/* out = A^-1 (Gauss-Jordan in long double): 0, or -1 when singular */
+int gear_ex_invert(double A[GEAR_EX_NZ][GEAR_EX_NZ],
+                   double out[GEAR_EX_NZ][GEAR_EX_NZ]);
 void gear_ex_moments_ld(const exact_energy *e, double tau,
                         long double E[GEAR_EX_NZ][GEAR_EX_NZ],
                         long double N[3][GEAR_EX_NZ][GEAR_EX_NZ]);

@@ -5,10 +5,13 @@
  * gear_solve_exact_pieces.c, the run in gear_solve_exact_profile.c).
  *
  * Over a step the terms of gear_solve_exact_pieces.c (step_piece) are
- * quadratic forms in y = (w, r, 1, channels): w = z - p0 at the block's
- * start (z the vibration block, p0 the first step's particular solution,
- * linear in the channels: the split of step_piece, so no more cancels
- * here than there), r = w1 - k.v, and per time-varying torque two numbers that
+ * quadratic forms in y = (w, r, 1, channels): w = z - zc at the block's
+ * start (z the vibration block, zc linear in the channels: the inputs' own
+ * particular solution, a sine's its forced response, so that w is what is
+ * left of the transient and nothing large cancels in the forms; the
+ * step's polynomial particular solution would be (w / w_mode)^2 too large
+ * for a sine above the modes, which is what costs step_piece 1e-8 at
+ * 3 kHz), r = w1 - k.v, and per time-varying torque two numbers that
  * fix it over the block: a sine's (sin, cos) of its phase at the block's start
  * (T = offset + amp (S cos ws + C sin ws)), a ramp's value and slope there
  * (T = U + B s); a constant torque is part of the 1. The step's inputs,
@@ -23,10 +26,10 @@
  * formula), nothing a step. Each block starts again from the run's point,
  * so its terms are those of the exact solution through the stepper's
  * sample polynomials (a quadratic through start, midpoint and end for a
- * sine) from that point, as step_piece's; they differ from the step-by-step
- * ones by rounding. Blocks are at most 64 steps and end on the rows; a
- * block with a profile corner inside (or a part of a step) goes step by
- * step (gear_ex_step_curved).
+ * sine) from that point, as step_piece's, to rounding (its balance closes
+ * within 1e-14 of the input work, step_piece's within 1e-12 at 300 Hz). Blocks
+ * are at most 64 steps and end on the rows; a block with a profile corner
+ * inside (or a part of a step) goes step by step (gear_ex_step_curved).
  */
 #include "gear_exact_energy_internal.h"
 
@@ -428,17 +431,43 @@ static int rows_layout(const ex_model *x, ex_rows *rw)
     return 0;
 }
 
-/* The centre: the first step's p0, in double (y is formed with it) and
- * the same values in the builder. */
+/* The centre (z = y_w + pc y): the inputs' own particular solution, a
+ * sine's by its forced response (the step's polynomial one would leave a
+ * w that cancels against it, (w / w_mode)^2 over the modes), a ramp's and
+ * a constant's exactly; in double (y is formed with it), the same values
+ * in the builder. Without a forced response: the first step's p0. */
 static void rows_centre(step_set *ss, ex_rows *rw)
 {
+    const ex_model *x = ss->x;
+    const gear_profile *pr[2] = {&x->m->tin, &x->m->tout};
+    double A[NZ][NZ], X[NZ], Y[NZ];
     ld a[3][NY], b[3][NY], c[3][NY], p[3][NZ][NY];
-    int i, l;
+    int i, l, ch, ok = 1;
     step_inputs(ss, a, b, c);
     step_particular(ss, a, b, c, p);
     for (i = 0; i < NZ; ++i) {
         for (l = 0; l < NY; ++l) {
             rw->pc[i][l] = l > NZ ? (double)p[0][i][l] : 0.0;
+        }
+    }
+    memcpy(A, x->Ainv, sizeof A);
+    ok = gear_ex_invert(A, A) == 0;
+    for (ch = 0; ch < 2 && ok; ++ch) {
+        if (rw->kind[ch] == GEAR_PROFILE_SINE) {
+            const int at = rw->at[ch];
+            ok = gear_ex_forced(x, A, ch, (double)rw->omega[ch],
+                                (double)pr[ch]->amp, X, Y) == 0;
+            for (i = 0; i < NZ && ok; ++i) {
+                rw->pc[i][at] = X[i];
+                rw->pc[i][at + 1] = Y[i];
+            }
+        }
+    }
+    for (i = 0; i < NZ; ++i) {
+        for (l = 0; l < NY; ++l) {
+            if (!ok) { /* back to the step's own p0 */
+                rw->pc[i][l] = l > NZ ? (double)p[0][i][l] : 0.0;
+            }
             ss->pc[i][l] = (ld)rw->pc[i][l];
         }
     }

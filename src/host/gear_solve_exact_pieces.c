@@ -76,7 +76,7 @@ static double step_piece(ex_model *x, const ex_moments *mo, const double z0[NZ],
 {
     const double tau = mo->tau;
     double a[3], b[3], c[3], p[3][NZ], w0[NZ], wt[NZ], M[3][NZ];
-    double tq[7], v[NZ], rpoly[4], rates_int[2][3], q0[4], q1[4];
+    double tq[7], v[NZ], rpoly[4], rates_int[2][3], dq[4];
     int i, j, l;
     piece_inputs(x, t, len, a, b, c);
     /* p2 = -A^-1 g2, p1 = A^-1 (2 p2 - g1), p0 = A^-1 (p1 - g0), g = B_z u:
@@ -116,13 +116,12 @@ static double step_piece(ex_model *x, const ex_moments *mo, const double z0[NZ],
         wt[i] = z1[i] - (p[0][i] + tau * (p[1][i] + tau * p[2][i]));
     }
     powers_over(tau, tq, 7);
-    gear_ex_quad_forms(x->e->Pz, w0, q0);
-    gear_ex_quad_forms(x->e->Pz, wt, q1);
+    gear_ex_diff_forms(x->e->Pz, w0, wt, dq);
     /* the dissipations: int v_i^2 for v1, vd, v2 */
     for (j = 0; j < 3; ++j) {
         const int zi = 3 + j;
         const double pi[3] = {p[0][zi], p[1][zi], p[2][zi]};
-        v[j] = (q0[j] - q1[j]) +
+        v[j] = dq[j] +
                2.0 * (pi[0] * M[0][zi] + pi[1] * M[1][zi] + pi[2] * M[2][zi]) +
                gear_ex_pint(pi, 3, pi, 3, tq);
     }
@@ -242,7 +241,6 @@ static void ramp_open(ex_model *x, gear_time ta, const double z[NZ], double r)
     for (i = 0; i < NZ; ++i) {
         pc->wa[i] = z[i] - pc->p0[i];
     }
-    gear_ex_quad_forms(x->e->Pz, pc->wa, pc->qa);
     pc->ra = r;
     pc->r1 = x->rr[0] * pc->al[0] + x->rr[1] * pc->al[1] + x->rr[2];
     pc->r2 = 0.5 * (x->rr[0] * pc->be[0] + x->rr[1] * pc->be[1]);
@@ -271,10 +269,10 @@ static void ramp_terms(const ex_model *x, double S, const double z[NZ],
         iw[j] = a;
     }
     powers_over(S, tq, 4);
-    gear_ex_quad_forms(x->e->Pz, w, qw);
+    gear_ex_diff_forms(x->e->Pz, pc->wa, w, qw);
     for (j = 0; j < 3; ++j) {
         const double pv = pc->p0[3 + j];
-        d[j] = (pc->qa[j] - qw[j]) + 2.0 * pv * dw[j] + pv * pv * S;
+        d[j] = qw[j] + 2.0 * pv * dw[j] + pv * pv * S;
     }
     rm[0] = (rp[0] * tq[0] + rp[1] * tq[1]) + rp[2] * tq[2];
     rm[1] = (rp[0] * tq[1] + rp[1] * tq[2]) + rp[2] * tq[3];

@@ -176,7 +176,7 @@ void gear_ex_moments(const exact_energy *e, double tau, ex_moments *o)
 
 /* A^-1 of the 6 x 6 block by Gauss-Jordan with partial pivoting in long
  * double; -1 when singular (a pivot below 1e-14 of the largest entry). */
-static int invert(double A[NZ][NZ], double out[NZ][NZ])
+int gear_ex_invert(double A[NZ][NZ], double out[NZ][NZ])
 {
     ld M[NZ][2 * NZ], big = 0.0L;
     int i, j, c;
@@ -217,6 +217,42 @@ static int invert(double A[NZ][NZ], double out[NZ][NZ])
     return 0;
 }
 
+/* A sine's forced response z = X sin + Y cos (z' = A z + b amp sin(w t)):
+ * (A^2 + w^2 I) Y = -w amp b, X = A Y / w; 0, or -1 (singular). */
+int gear_ex_forced(const ex_model *x, double A[NZ][NZ], int c, double w,
+                   double amp, double X[NZ], double Y[NZ])
+{
+    double M[NZ][NZ], Mi[NZ][NZ];
+    int i, j, k;
+    for (i = 0; i < NZ; ++i) {
+        for (j = 0; j < NZ; ++j) {
+            double s = i == j ? w * w : 0.0;
+            for (k = 0; k < NZ; ++k) {
+                s += A[i][k] * A[k][j];
+            }
+            M[i][j] = s;
+        }
+    }
+    if (!(w > 0.0) || gear_ex_invert(M, Mi) != 0) {
+        return -1;
+    }
+    for (i = 0; i < NZ; ++i) {
+        double s = 0.0;
+        for (j = 0; j < NZ; ++j) {
+            s += Mi[i][j] * x->Bz[j][c];
+        }
+        Y[i] = -w * amp * s;
+    }
+    for (i = 0; i < NZ; ++i) {
+        double s = 0.0;
+        for (j = 0; j < NZ; ++j) {
+            s += A[i][j] * Y[j];
+        }
+        X[i] = s / w;
+    }
+    return 0;
+}
+
 /* The block's A, B_z, A^-1, the momentum identity's k and rr, and the
  * check that w1 - k.v is driven by the inputs alone. */
 int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
@@ -236,7 +272,7 @@ int gear_ex_model_init(ex_model *x, const gear_run *r, const exact_energy *e)
             x->Bz[i][j] = B[gear_ex_z_of[i]][j];
         }
     }
-    if (invert(Az, x->Ainv) != 0) {
+    if (gear_ex_invert(Az, x->Ainv) != 0) {
         return -1;
     }
     for (i = 0; i < 3; ++i) { /* G_i = A^-1 G_(i-1), G_-1 = B_z */

@@ -24,12 +24,15 @@ extern const int gear_ex_z_of[GEAR_EX_NZ];
 
 /* The three forms of the P_i (i = 0, 1, 2: v1, vd, v2) side by side: per
  * pair a <= b of w (21) the three coefficients (off the diagonal doubled)
- * and a zero, so that they go two by two (SSE2). gear_ex_diff_forms: q_i =
- * a^T P_i a - b^T P_i b as (a - b)^T P_i (a + b) (no difference of two
- * large forms); q[3] = 0. */
+ * and a zero, so that they go two by two (SSE2). gear_ex_quad_forms: q_i =
+ * w^T P_i w; gear_ex_diff_forms: q_i = a^T P_i a - b^T P_i b as
+ * (a - b)^T P_i (a + b) (no difference of two large forms, for a and b
+ * close); q[3] = 0. */
 #define GEAR_EX_NPZ (GEAR_EX_NZ * (GEAR_EX_NZ + 1) / 2)
 typedef double gear_ex_forms3[GEAR_EX_NPZ][4];
 void gear_ex_pack3(double P[3][GEAR_EX_NZ][GEAR_EX_NZ], gear_ex_forms3 out);
+void gear_ex_quad_forms(const gear_ex_forms3 f, const double w[GEAR_EX_NZ],
+                        double q[4]);
 void gear_ex_diff_forms(const gear_ex_forms3 f, const double a[GEAR_EX_NZ],
                         const double b[GEAR_EX_NZ], double q[4]);
 
@@ -59,7 +62,7 @@ typedef struct ex_piece {
     gear_time ta;
     double al[3], be[3];
     double p0[GEAR_EX_NZ], p1[GEAR_EX_NZ], wa[GEAR_EX_NZ];
-    double ra, r1, r2;
+    double qa[4], ra, r1, r2;
 } ex_piece;
 
 /* The moments of e^{As} over [0, tau]: E = e^{tau A}, N[k] = int s^k e^{As}

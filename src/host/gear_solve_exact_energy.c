@@ -331,27 +331,55 @@ void gear_ex_pack3(double P[3][NZ][NZ], gear_ex_forms3 out)
     }
 }
 
-void gear_ex_diff_forms(const gear_ex_forms3 f, const double a[NZ],
-                        const double b[NZ], double q[4])
+/* The pairs a <= b of the block, row by row. */
+static const unsigned char pair_a[GEAR_EX_NPZ] = {
+    0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
+static const unsigned char pair_b[GEAR_EX_NPZ] = {
+    0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
+
+/* The pairs of two vectors (d_a s_b + d_b s_a) / 2 against the packed
+ * forms; d = s: the forms of d. */
+static void forms(const gear_ex_forms3 f, const double d[NZ],
+                  const double s[NZ], double q[4])
 {
-    static const unsigned char pa[GEAR_EX_NPZ] = {
-        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
-    static const unsigned char pb[GEAR_EX_NPZ] = {
-        0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
-    double d[NZ], s[NZ], acc[4] = {0.0, 0.0, 0.0, 0.0};
+    double acc[4] = {0.0, 0.0, 0.0, 0.0};
     int p;
-    for (p = 0; p < NZ; ++p) {
-        d[p] = a[p] - b[p];
-        s[p] = a[p] + b[p];
-    }
     for (p = 0; p < GEAR_EX_NPZ; ++p) { /* unrolled: two by two (SSE2) */
-        const int i = pa[p], j = pb[p];
+        const int i = pair_a[p], j = pair_b[p];
         const double ds =
             i == j ? d[i] * s[i] : 0.5 * (d[i] * s[j] + d[j] * s[i]);
         acc[0] += f[p][0] * ds;
         acc[1] += f[p][1] * ds;
         acc[2] += f[p][2] * ds;
         acc[3] += f[p][3] * ds;
+    }
+    for (p = 0; p < 4; ++p) {
+        q[p] = acc[p];
+    }
+}
+
+void gear_ex_diff_forms(const gear_ex_forms3 f, const double a[NZ],
+                        const double b[NZ], double q[4])
+{
+    double d[NZ], s[NZ];
+    int p;
+    for (p = 0; p < NZ; ++p) {
+        d[p] = a[p] - b[p];
+        s[p] = a[p] + b[p];
+    }
+    forms(f, d, s, q);
+}
+
+void gear_ex_quad_forms(const gear_ex_forms3 f, const double w[NZ], double q[4])
+{
+    double acc[4] = {0.0, 0.0, 0.0, 0.0};
+    int p;
+    for (p = 0; p < GEAR_EX_NPZ; ++p) { /* unrolled: two by two (SSE2) */
+        const double ww = w[pair_a[p]] * w[pair_b[p]];
+        acc[0] += f[p][0] * ww;
+        acc[1] += f[p][1] * ww;
+        acc[2] += f[p][2] * ww;
+        acc[3] += f[p][3] * ww;
     }
     for (p = 0; p < 4; ++p) {
         q[p] = acc[p];
@@ -372,7 +400,7 @@ typedef struct exact_rows {
     const exact_energy *e;
     gear_row_sink sink;
     void *ctx;
-    double w0[NZ], th1_0, th4_0, d_0;
+    double v0[4], th1_0, th4_0, d_0;
     int started;
 } exact_rows;
 
@@ -384,8 +412,9 @@ static int exact_row(void *ctx, const gear_row *in)
     gear_row row = *in;
     double w[NZ], v[4];
     state_w(e, row.x, w);
+    gear_ex_quad_forms(e->Pz, w, v);
     if (!c->started) {
-        memcpy(c->w0, w, sizeof c->w0);
+        memcpy(c->v0, v, sizeof c->v0);
         c->th1_0 = row.theta[0];
         c->th4_0 = row.theta[3];
         c->d_0 = row.mesh_deflection_m;
@@ -394,10 +423,9 @@ static int exact_row(void *ctx, const gear_row *in)
     row.q[0] = (double)c->r->model.tin.value * (row.theta[0] - c->th1_0);
     row.q[1] = 0.0 - (double)c->r->model.tout.value *
                          (row.theta[3] - c->th4_0); /* no -0 */
-    gear_ex_diff_forms(e->Pz, c->w0, w, v);         /* (w0 - w)^T P (w0 + w) */
-    row.q[2] = p->qc * v[0];
-    row.q[3] = p->qc * v[2];
-    row.q[4] = p->qmb * v[1];
+    row.q[2] = p->qc * (c->v0[0] - v[0]);
+    row.q[3] = p->qc * (c->v0[2] - v[2]);
+    row.q[4] = p->qmb * (c->v0[1] - v[1]);
     row.q[5] = 0.5 * p->kmb * (row.mesh_deflection_m - c->d_0) *
                (row.mesh_deflection_m + c->d_0);
     return c->sink(c->ctx, &row);

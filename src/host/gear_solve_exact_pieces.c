@@ -241,6 +241,7 @@ static void ramp_open(ex_model *x, gear_time ta, const double z[NZ], double r)
     for (i = 0; i < NZ; ++i) {
         pc->wa[i] = z[i] - pc->p0[i];
     }
+    gear_ex_quad_forms(x->e->Pz, pc->wa, pc->qa);
     pc->ra = r;
     pc->r1 = x->rr[0] * pc->al[0] + x->rr[1] * pc->al[1] + x->rr[2];
     pc->r2 = 0.5 * (x->rr[0] * pc->be[0] + x->rr[1] * pc->be[1]);
@@ -269,10 +270,10 @@ static void ramp_terms(const ex_model *x, double S, const double z[NZ],
         iw[j] = a;
     }
     powers_over(S, tq, 4);
-    gear_ex_diff_forms(x->e->Pz, pc->wa, w, qw);
+    gear_ex_quad_forms(x->e->Pz, w, qw);
     for (j = 0; j < 3; ++j) {
         const double pv = pc->p0[3 + j];
-        d[j] = qw[j] + 2.0 * pv * dw[j] + pv * pv * S;
+        d[j] = (pc->qa[j] - qw[j]) + 2.0 * pv * dw[j] + pv * pv * S;
     }
     rm[0] = (rp[0] * tq[0] + rp[1] * tq[1]) + rp[2] * tq[2];
     rm[1] = (rp[0] * tq[1] + rp[1] * tq[2]) + rp[2] * tq[3];

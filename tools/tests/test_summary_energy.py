@@ -470,3 +470,33 @@ def test_other_arkode_solvers_keep_the_second_pass(tmp_path, solver):
                         "0.005", "-o", str(tmp_path / "o.csv")],
                        capture_output=True, text=True, check=True)
     assert "a second pass" in p.stderr, p.stderr
+
+
+def test_exact_sine_above_the_modes(tmp_path):
+    # a 3 kHz motor torque, above the model's modes (issue 18): --solver
+    # exact's terms at a step of 1e-6 s against Boole on its rows (a row a
+    # step), the reference's own error |B(h) - B(2h)| / 63 asserted first;
+    # the CSV bit for bit that of the run without --summary
+    base = os.path.join(ROOT, "examples", "table1.params")
+    lines = [ln for ln in open(base) if not re.match(r"\s*Tin\s*=", ln)]
+    params = tmp_path / "sine3k.params"
+    sine = (20.0, 10.0, 3000.0)
+    params.write_text("".join(lines) + "Tin_profile = sine %r %r %r\n" % sine)
+    h = 1e-6
+    extra = ["--dt", str(h), "--output-dt", str(h), "--t-end", "0.02", "--solver", "exact"]
+    terms, x = run_summary(str(params), extra, tmp_path)
+    plain = tmp_path / "plain.csv"
+    subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + extra, check=True)
+    assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()
+    qc, qmb, rp, rg = (param(base, k) for k in ("qc", "qmb", "rp", "rg"))
+    t, w1, w2, w3, w4 = x[:, 0], x[:, 5], x[:, 6], x[:, 7], x[:, 8]
+    assert (len(x) - 1) % 8 == 0
+    tin = sine[0] + sine[1] * np.sin(2 * np.pi * sine[2] * t)
+    f = {"w_tin": tin * w1, "d_qc1": qc * (w1 - w2) ** 2, "d_qc2": qc * (w3 - w4) ** 2,
+         "d_qmb": qmb * (rp * w2 - rg * w3) ** 2}
+    ref = {}
+    for k, v in f.items():
+        b1, b2 = boole(v, h), boole(v[::2], 2 * h)
+        assert abs(b2 - b1) / 63.0 < REF_TOL * abs(b1), (k, b1, b2)
+        ref[k] = b1
+    check(terms, ref, "exact, sine 3 kHz, h = 1e-6")

@@ -129,6 +129,7 @@ add_library(gear_host STATIC
   src/host/gear_solve_exact_profile.c
   src/host/gear_solve_exact_pieces.c
   src/host/gear_solve_exact_block.c
+  src/host/gear_solve_exact_vanloan.c
   src/host/gear_solve_fast.c
   src/host/gear_solver.c
   src/host/gear_tvms.c

@@ -40,6 +40,7 @@
 
 #define NZ GEAR_EX_NZ
 #define NY GEAR_EX_NY
+#define NX GEAR_EX_NXI
 #define BLOCK_MAX 64u
 #define ANCHOR_EVERY 16
 
@@ -55,32 +56,10 @@ typedef struct blk {
 typedef struct step_set {
     const ex_model *x;
     const ex_rows *rw;
-    ld h, tq[7], E[NZ][NZ], N[3][NZ][NZ], D[3][NZ][NZ];
+    ld h;
+    ex_vl vl;      /* the step's map and forms in xi */
     ld pc[NZ][NY]; /* z = y_w + pc y: the centre */
 } step_set;
-
-/* Q += w a b^T */
-static void prod(ld Q[NY][NY], int ny, ld w, const ld *a, const ld *b)
-{
-    int i, j;
-    for (i = 0; i < ny; ++i) {
-        const ld wa = w * a[i];
-        if (wa != 0.0L) {
-            for (j = 0; j < ny; ++j) {
-                Q[i][j] += wa * b[j];
-            }
-        }
-    }
-}
-
-/* y += w v */
-static void axpy(ld *y, int ny, ld w, const ld *v)
-{
-    int i;
-    for (i = 0; i < ny; ++i) {
-        y[i] += w * v[i];
-    }
-}
 
 /* Torque channel c at local time s of a block, as a form in y. */
 static void chan_at(const ex_rows *rw, const gear_profile *p, int c, ld s,
@@ -152,76 +131,15 @@ static void step_particular(const step_set *ss, ld a[3][NY], ld b[3][NY],
     }
 }
 
-/* The dissipations' forms (terms 2, 4, 3 for v1, vd, v2). */
-static void step_dissipation(const step_set *ss, blk *o, ld w0[NZ][NY],
-                             ld p[3][NZ][NY], ld M[3][NZ][NY])
-{
-    static const int term[3] = {2, 4, 3};
-    const gear_params *pa = ss->x->m->p;
-    const ld wt[3] = {(ld)pa->qc, (ld)pa->qmb, (ld)pa->qc};
-    const int ny = ss->rw->ny;
-    ld t[NY];
-    int j, a, b, k, l;
-    for (j = 0; j < 3; ++j) {
-        const int zi = 3 + j;
-        ld(*Q)[NY] = o->W[term[j]];
-        for (a = 0; a < NZ; ++a) {
-            memset(t, 0, sizeof t);
-            for (b = 0; b < NZ; ++b) {
-                axpy(t, ny, ss->D[j][a][b], w0[b]);
-            }
-            prod(Q, ny, wt[j], w0[a], t);
-        }
-        for (k = 0; k < 3; ++k) {
-            prod(Q, ny, 2.0L * wt[j], p[k][zi], M[k][zi]);
-            for (l = 0; l < 3; ++l) {
-                prod(Q, ny, wt[j] * ss->tq[k + l], p[k][zi], p[l][zi]);
-            }
-        }
-    }
-}
-
-/* The works' forms (terms 0, 1): int T w1 = int T r + k . int T v, and
- * w4 = R w1 + c4 . v; rp: r's polynomial. */
-static void step_works(const step_set *ss, blk *o, ld T3[3][3][NY],
-                       ld rp[4][NY], ld p[3][NZ][NY], ld M[3][NZ][NY])
-{
-    const ex_model *x = ss->x;
-    const int ny = ss->rw->ny;
-    int l, i, j, k, m;
-    for (l = 0; l < 2; ++l) {
-        const ld wr = l == 0 ? 1.0L : -(ld)x->R;
-        ld(*Q)[NY] = o->W[l];
-        for (i = 0; i < 3; ++i) {
-            for (j = 0; j < 4; ++j) {
-                prod(Q, ny, wr * ss->tq[i + j], T3[i][l], rp[j]);
-            }
-        }
-        for (j = 0; j < 3; ++j) {
-            const int zi = 3 + j;
-            const ld wj =
-                l == 0 ? (ld)x->k[j] : -((ld)x->R * (ld)x->k[j] + (ld)x->c4[j]);
-            for (k = 0; k < 3; ++k) {
-                prod(Q, ny, wj, T3[k][l], M[k][zi]);
-                for (m = 0; m < 3; ++m) {
-                    prod(Q, ny, wj * ss->tq[k + m], T3[k][l], p[m][zi]);
-                }
-            }
-        }
-    }
-}
-
-/* The map to the next step's y. */
-static void step_map(const step_set *ss, blk *o, ld wt[NZ][NY], ld p[3][NZ][NY],
-                     ld rp[4][NY])
+/* The map to the next step's y from xi(h) = X y. */
+static void step_map(const step_set *ss, blk *o, ld X[NX][NY])
 {
     const ex_rows *rw = ss->rw;
     const ld h = ss->h;
     int i, l, c, m;
     memset(o->L, 0, sizeof o->L);
     for (l = 0; l < rw->ny; ++l) {
-        o->L[rw->r][l] =
-            rp[0][l] + h * (rp[1][l] + h * (rp[2][l] + h * rp[3][l]));
+        o->L[rw->r][l] = X[GEAR_EX_XI_R][l];
     }
     o->L[rw->one][rw->one] = 1.0L;
     for (c = 0; c < 2; ++c) {
@@ -240,7 +158,7 @@ static void step_map(const step_set *ss, blk *o, ld wt[NZ][NY], ld p[3][NZ][NY],
     }
     for (i = 0; i < NZ; ++i) { /* w' = z' - pc y' */
         for (l = 0; l < rw->ny; ++l) {
-            ld s = wt[i][l] + (p[0][i][l] + h * (p[1][i][l] + h * p[2][i][l]));
+            ld s = X[i][l];
             for (m = NZ + 1; m < rw->ny; ++m) {
                 s -= ss->pc[i][m] * o->L[m][l];
             }
@@ -249,48 +167,70 @@ static void step_map(const step_set *ss, blk *o, ld wt[NZ][NY], ld p[3][NZ][NY],
     }
 }
 
-/* One whole step from y: its forms and map. */
+/* y -> xi(0) = H y: z = y_w + pc y, r, the torques' (u, h u', h^2 u''). */
+static void step_start(const step_set *ss, ld H[NX][NY])
+{
+    const ex_rows *rw = ss->rw;
+    const ld h = ss->h;
+    ld a[3][NY], b[3][NY], c[3][NY];
+    int i, l, ch;
+    step_inputs(ss, a, b, c);
+    memset(H, 0, sizeof(ld) * NX * NY);
+    for (i = 0; i < NZ; ++i) {
+        for (l = 0; l < NY; ++l) {
+            H[i][l] = ss->pc[i][l];
+        }
+        H[i][i] += 1.0L;
+    }
+    H[GEAR_EX_XI_R][rw->r] = 1.0L;
+    H[GEAR_EX_XI_ONE][rw->one] = 1.0L;
+    for (ch = 0; ch < 2; ++ch) {
+        const int u = GEAR_EX_XI_U(ch);
+        for (l = 0; l < NY; ++l) {
+            H[u][l] = a[ch][l];
+            H[u + 1][l] = h * b[ch][l];
+            H[u + 2][l] = 2.0L * h * h * c[ch][l];
+        }
+    }
+}
+
+/* out = M H (NX x NX times NX x NY) */
+static void times_h(const ld M[NX][NX], ld H[NX][NY], ld out[NX][NY])
+{
+    int i, j, l;
+    for (i = 0; i < NX; ++i) {
+        for (l = 0; l < NY; ++l) {
+            ld s = 0.0L;
+            for (j = 0; j < NX; ++j) {
+                s += M[i][j] * H[j][l];
+            }
+            out[i][l] = s;
+        }
+    }
+}
+
+/* One whole step from y: its forms H^T W_t H and its map, with xi(0) =
+ * H y (gear_solve_exact_vanloan.c: no particular solution). */
 static void one_step(const step_set *ss, blk *o)
 {
-    const ex_model *x = ss->x;
-    const ex_rows *rw = ss->rw;
-    const int ny = rw->ny;
-    ld a[3][NY], b[3][NY], c[3][NY], p[3][NZ][NY], w0[NZ][NY], wt[NZ][NY];
-    ld M[3][NZ][NY], rp[4][NY], T3[3][3][NY];
-    int i, j, l;
+    ld H[NX][NY], X[NX][NY];
+    int i, j, l, t;
     memset(o, 0, sizeof *o);
-    step_inputs(ss, a, b, c);
-    step_particular(ss, a, b, c, p);
-    for (i = 0; i < NZ; ++i) { /* w0 = z - p0, z = y_w + pc y */
-        for (l = 0; l < NY; ++l) {
-            w0[i][l] = ss->pc[i][l] - p[0][i][l];
-        }
-        w0[i][i] += 1.0L;
-    }
-    memset(M, 0, sizeof M);
-    memset(wt, 0, sizeof wt);
-    for (i = 0; i < NZ; ++i) {
-        for (j = 0; j < NZ; ++j) {
-            for (l = 0; l < 3; ++l) {
-                axpy(M[l][i], ny, ss->N[l][i][j], w0[j]);
+    step_start(ss, H);
+    for (t = 0; t < 5; ++t) {
+        times_h(ss->vl.W[t], H, X);
+        for (i = 0; i < NY; ++i) {
+            for (l = 0; l < NY; ++l) {
+                ld s = 0.0L;
+                for (j = 0; j < NX; ++j) {
+                    s += H[j][i] * X[j][l];
+                }
+                o->W[t][i][l] = s;
             }
-            axpy(wt[i], ny, ss->E[i][j], w0[j]);
         }
     }
-    step_dissipation(ss, o, w0, p, M);
-    memset(rp, 0, sizeof rp);
-    rp[0][rw->r] = 1.0L;
-    for (l = 0; l < NY; ++l) {
-        rp[1][l] = (ld)x->rr[0] * a[0][l] + (ld)x->rr[1] * a[1][l] +
-                   (ld)x->rr[2] * a[2][l];
-        rp[2][l] = 0.5L * ((ld)x->rr[0] * b[0][l] + (ld)x->rr[1] * b[1][l]);
-        rp[3][l] = ((ld)x->rr[0] * c[0][l] + (ld)x->rr[1] * c[1][l]) / 3.0L;
-    }
-    memcpy(T3[0], a, sizeof T3[0]);
-    memcpy(T3[1], b, sizeof T3[1]);
-    memcpy(T3[2], c, sizeof T3[2]);
-    step_works(ss, o, T3, rp, p, M);
-    step_map(ss, o, wt, p, rp);
+    times_h(ss->vl.Phi, H, X);
+    step_map(ss, o, X);
 }
 
 /* o = a then b: W = W_a + L_a^T W_b L_a, L = L_b L_a */
@@ -375,33 +315,14 @@ static void block_of(const blk *one, uint64_t n, int ny, ex_block *out)
     }
 }
 
-/* The step's moments in long double and D_j = P_j - E^T P_j E. */
+/* The step's map and forms in xi (Van Loan's exponential). */
 static void step_set_init(step_set *ss, const ex_model *x, const ex_rows *rw,
                           double h)
 {
-    int j, a, b, k, l;
-    ld p = 1.0L;
     ss->x = x;
     ss->rw = rw;
     ss->h = (ld)h;
-    for (j = 0; j < 7; ++j) {
-        p *= ss->h;
-        ss->tq[j] = p / (ld)(j + 1);
-    }
-    gear_ex_moments_ld(x->e, h, ss->E, ss->N);
-    for (j = 0; j < 3; ++j) {
-        for (a = 0; a < NZ; ++a) {
-            for (b = 0; b < NZ; ++b) {
-                ld s = (ld)x->Pu[j][a][b];
-                for (k = 0; k < NZ; ++k) {
-                    for (l = 0; l < NZ; ++l) {
-                        s -= ss->E[k][a] * (ld)x->Pu[j][k][l] * ss->E[l][b];
-                    }
-                }
-                ss->D[j][a][b] = s;
-            }
-        }
-    }
+    gear_ex_vanloan(x, h, &ss->vl);
 }
 
 /* The channels' places in y; 0, or -1 when a torque is of a kind this

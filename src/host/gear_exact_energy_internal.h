@@ -153,15 +153,17 @@ int gear_ex_rows_init(ex_rows *rw, const ex_model *x, double h,
                       uint64_t per_row);
 void gear_ex_rows_advance(ex_model *x, ex_rows *rw, gear_discrete *ds,
                           uint64_t per_row);
-/* One step of length h as xi' = F xi, xi = (z, r, per torque (u, h u',
- * h^2 u''), 1) (gear_solve_exact_vanloan.c): Phi = e^{F h} and each
- * term's form W_t = int_0^h e^{F^T s} Q_t e^{F s} ds (t in
- * gear_ex_add_term's order), in long double. */
+/* One step of length h as xi' = F xi, xi = (z, r, 1, per torque that is
+ * not constant (u, h u', h^2 u'') from u_at) (gear_solve_exact_vanloan.c):
+ * Phi = e^{F h} and each term's form W_t = int_0^h e^{F^T s} Q_t e^{F s}
+ * ds (t in gear_ex_add_term's order), in long double; the first n of xi
+ * are used, a constant torque (val) is part of the 1. */
 #define GEAR_EX_NXI (GEAR_EX_NZ + 8)
 #define GEAR_EX_XI_R GEAR_EX_NZ
-#define GEAR_EX_XI_U(c) (GEAR_EX_NZ + 1 + 3 * (c))
-#define GEAR_EX_XI_ONE (GEAR_EX_NZ + 7)
+#define GEAR_EX_XI_ONE (GEAR_EX_NZ + 1)
 typedef struct ex_vl {
+    int n, u_at[2];
+    long double val[2];
     long double Phi[GEAR_EX_NXI][GEAR_EX_NXI];
     long double W[5][GEAR_EX_NXI][GEAR_EX_NXI];
 } ex_vl;

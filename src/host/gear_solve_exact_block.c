@@ -185,8 +185,8 @@ static void step_start(const step_set *ss, ld H[NX][NY])
     H[GEAR_EX_XI_R][rw->r] = 1.0L;
     H[GEAR_EX_XI_ONE][rw->one] = 1.0L;
     for (ch = 0; ch < 2; ++ch) {
-        const int u = GEAR_EX_XI_U(ch);
-        for (l = 0; l < NY; ++l) {
+        const int u = ss->vl.u_at[ch];
+        for (l = 0; l < NY && u >= 0; ++l) {
             H[u][l] = a[ch][l];
             H[u + 1][l] = h * b[ch][l];
             H[u + 2][l] = 2.0L * h * h * c[ch][l];

@@ -4,8 +4,8 @@
  * (gear_exact_energy_internal.h; the step-by-step terms are in
  * gear_solve_exact_pieces.c, the run in gear_solve_exact_profile.c).
  *
- * Over a step the terms of gear_solve_exact_pieces.c (step_piece) are
- * quadratic forms in y = (w, r, 1, channels): w = z - zc at the block's
+ * Over a step the terms (those of step_piece, gear_solve_exact_pieces.c)
+ * are quadratic forms in y = (w, r, 1, channels): w = z - zc at the block's
  * start (z the vibration block, zc linear in the channels: the inputs' own
  * particular solution, a sine's its forced response, so that w is what is
  * left of the transient and nothing large cancels in the forms; the
@@ -14,13 +14,15 @@
  * 3 kHz), r = w1 - k.v, and per time-varying torque two numbers that
  * fix it over the block: a sine's (sin, cos) of its phase at the block's start
  * (T = offset + amp (S cos ws + C sin ws)), a ramp's value and slope there
- * (T = U + B s); a constant torque is part of the 1. The step's inputs,
- * its particular solution, w = z - p, the moments M_k = N_k w and the end
- * point E w + p(h) are all linear in y, so each term is y^T Q_i y, and the
+ * (T = U + B s); a constant torque is part of the 1. The step's start
+ * xi(0) = H y (z, r and its input polynomials) is linear in y, so each
+ * term is y^T H^T W_i H y with the step's W_i from Van Loan's exponential
+ * (gear_solve_exact_vanloan.c: no particular solution), its end xi(h) =
+ * Phi H y, and the
  * next step's y is L y (the sine's pair rotated, the ramp's value moved
  * on). A block of K steps then has the forms W_i = sum_n (L^n)^T Q_i L^n
  * (doubling: W_(a+b) = W_a + L_a^T W_b L_a), built once in long double
- * with the step's moments in long double: a block of the run costs five
+ * from the step's forms in long double: a block of the run costs five
  * quadratic forms in y from the run's own point at its start (the sines'
  * phases by rotation, anchored every 16 blocks with the profile's own
  * formula), nothing a step. Each block starts again from the run's point,

@@ -109,6 +109,12 @@ def table1_reference(params, x, h):
     assert (len(x) - 1) % 8 == 0
     f = {"w_tin": tin * w1, "d_qc1": qc * (w1 - w2) ** 2, "d_qc2": qc * (w3 - w4) ** 2,
          "d_qmb": qmb * (rp * w2 - rg * w3) ** 2}
+    return boole_reference(f, h)
+
+
+def boole_reference(f, h):
+    """Composite Boole of each integrand f[k] on rows spaced h, its own
+    error |B(h) - B(2h)| / 63 asserted below REF_TOL."""
     ref = {}
     for k, v in f.items():
         b1, b2 = boole(v, h), boole(v[::2], 2 * h)
@@ -494,9 +500,4 @@ def test_exact_sine_above_the_modes(tmp_path):
     tin = sine[0] + sine[1] * np.sin(2 * np.pi * sine[2] * t)
     f = {"w_tin": tin * w1, "d_qc1": qc * (w1 - w2) ** 2, "d_qc2": qc * (w3 - w4) ** 2,
          "d_qmb": qmb * (rp * w2 - rg * w3) ** 2}
-    ref = {}
-    for k, v in f.items():
-        b1, b2 = boole(v, h), boole(v[::2], 2 * h)
-        assert abs(b2 - b1) / 63.0 < REF_TOL * abs(b1), (k, b1, b2)
-        ref[k] = b1
-    check(terms, ref, "exact, sine 3 kHz, h = 1e-6")
+    check(terms, boole_reference(f, h), "exact, sine 3 kHz, h = 1e-6")

@@ -50,6 +50,14 @@ def run_summary(params, extra, tmp_path):
     return terms, data
 
 
+def assert_csv_as_without_summary(params, extra, tmp_path):
+    # the CSV of the last run_summary, bit for bit that of the same run
+    # without --summary
+    plain = tmp_path / "plain.csv"
+    subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + extra, check=True)
+    assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()
+
+
 def boole(f, h):
     """Composite Boole on len(f) - 1 intervals (a multiple of 4)."""
     n = len(f) - 1
@@ -372,9 +380,7 @@ def test_profile_terms_match_quadrature_of_the_run(tmp_path, case, solver):
     h = 1e-6
     extra = ["--dt", str(h), "--output-dt", str(h), "--t-end", "0.02", "--solver", solver]
     terms, x = run_summary(str(params), extra, tmp_path)
-    plain = tmp_path / "plain.csv"
-    subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + extra, check=True)
-    assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()
+    assert_csv_as_without_summary(params, extra, tmp_path)
     qc, qmb, rp, rg = (param(base, k) for k in ("qc", "qmb", "rp", "rg"))
     t, w1, w2, w3, w4 = x[:, 0], x[:, 5], x[:, 6], x[:, 7], x[:, 8]
 
@@ -424,8 +430,7 @@ def test_profile_terms_match_quadrature_of_the_run(tmp_path, case, solver):
         resid = float(re.search(r"= ([-+0-9.e]+) of the input work", err).group(1))
         print("profile %s exact, default step: residual %.3g of the input work" % (case, resid))
         assert resid < 1e-12
-        subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + coarse, check=True)
-        assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()
+        assert_csv_as_without_summary(params, coarse, tmp_path)
 
 
 def have_arkode():
@@ -462,9 +467,7 @@ def test_arkode_terms_in_one_pass(tmp_path):
     terms_d, _ = run_summary(params, ["--solver", "arkode"], tmp_path)
     for k in exact:
         print("arkode, default rtol, against exact", k, "%.3g" % rel(terms_d[k], exact[k]))
-    subprocess.run([GEARC, "--batch", params, "--solver", "arkode", "-o",
-                    str(tmp_path / "plain.csv")], check=True)
-    assert (tmp_path / "plain.csv").read_bytes() == (tmp_path / "steps.csv").read_bytes()
+    assert_csv_as_without_summary(params, ["--solver", "arkode"], tmp_path)
 
 
 @pytest.mark.parametrize("solver", ["arkode-implicit", "arkode-rk4"])
@@ -491,9 +494,7 @@ def test_exact_sine_above_the_modes(tmp_path):
     h = 1e-6
     extra = ["--dt", str(h), "--output-dt", str(h), "--t-end", "0.02", "--solver", "exact"]
     terms, x = run_summary(str(params), extra, tmp_path)
-    plain = tmp_path / "plain.csv"
-    subprocess.run([GEARC, "--batch", str(params), "-o", str(plain)] + extra, check=True)
-    assert plain.read_bytes() == (tmp_path / "steps.csv").read_bytes()
+    assert_csv_as_without_summary(params, extra, tmp_path)
     qc, qmb, rp, rg = (param(base, k) for k in ("qc", "qmb", "rp", "rg"))
     t, w1, w2, w3, w4 = x[:, 0], x[:, 5], x[:, 6], x[:, 7], x[:, 8]
     assert (len(x) - 1) % 8 == 0
